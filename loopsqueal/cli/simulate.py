@@ -53,6 +53,13 @@ def register(subparsers) -> None:
     )
     parser.add_argument("--wheel-mass-kg", type=float, default=300.0, help="wheel mass for the SPL [kg]")
     parser.add_argument("--wheel-radius-m", type=float, default=0.42, help="wheel radius for the SPL [m]")
+    parser.add_argument(
+        "--friction",
+        choices=("surface", "fastsim"),
+        default="surface",
+        help="FASTSIM contacts: its precomputed smooth surface, exact at the steady state (default; the "
+        "JSON's friction_surface gives its error), or FASTSIM itself at every step (several times slower)",
+    )
     add_json_option(parser)
     parser.add_argument(
         "--plot", metavar="OUT.png", default=None, help="write a figure (thesis Figs 6.30-6.32)"
@@ -64,6 +71,7 @@ def run(args) -> int:
     """Run the simulation; return the exit code."""
     from loopsqueal.studies.uncertain import load_uncertain_case, parse_deterministic
     from loopsqueal.timedomain import setup_from_case, simulate
+    from loopsqueal.timedomain.friction_surface import DEFAULT_NODES
 
     if args.sample == "mean":
         index = None
@@ -83,7 +91,9 @@ def run(args) -> int:
             f"--sample = {args.sample!r}: every contact of this case has n0 = 0 (nothing to simulate)"
         )
     case = parse_deterministic(uncertain.path, data)
-    setup = setup_from_case(case, raw=data)
+    setup = setup_from_case(
+        case, raw=data, surface_nodes=None if args.friction == "fastsim" else DEFAULT_NODES
+    )
     result = simulate(
         setup,
         duration_s=args.duration_s,

@@ -104,14 +104,24 @@ class FastsimCreepForce:
         require_choice("falling_creepage", self.falling_creepage, FALLING_CREEPAGE_READINGS)
         require_choice("pressure", self.pressure, PRESSURE_SHAPES)
 
+    def traction_bound(self, creepage: np.ndarray, mean_semi_axis_m) -> np.ndarray:
+        """The coefficient FASTSIM runs with, per creepage row (n, 3): ``mu0 tau(gamma_c)`` for the
+        combined reading, ``mu0`` for the per-direction one. ``mean_semi_axis_m`` is ``c`` [m]."""
+        if self.falling_creepage == "combined":
+            return self.law.coefficient(combined_creepage(creepage, mean_semi_axis_m))
+        return np.full(creepage.shape[0], float(self.law.mu0))
+
+    def direction_scale(self, creepage: np.ndarray, mean_semi_axis_m) -> np.ndarray | float:
+        """Factor applied to FASTSIM's ``mu`` afterwards: ``tau`` of each component's own creepage
+        (per-direction reading, shape (n, 3)), else 1."""
+        if self.falling_creepage == "per-direction":
+            return _falling_scale(self.law, creepage, np.asarray(mean_semi_axis_m, float))
+        return 1.0
+
     def mu(self, creepage, patch: ContactPatch) -> np.ndarray:
         """Return ``mu`` of shape (3,) or (n, 3) for creepage (3,) or (n, 3)."""
         gam, single = _creepage_rows(creepage)
         c = np.broadcast_to(patch.mean_semi_axis_m, gam.shape[:1])
-        if self.falling_creepage == "combined":
-            bound = self.law.coefficient(combined_creepage(gam, c))
-        else:
-            bound = self.law.mu0
         forces = fastsim(
             gam,
             patch.semi_axis_long_m,
@@ -119,14 +129,13 @@ class FastsimCreepForce:
             patch.normal_load_n,
             patch.shear_modulus_pa,
             patch.coefficients,
-            bound,
+            self.traction_bound(gam, c),
             n_long=self.n_long,
             n_lat=self.n_lat,
             pressure=self.pressure,
         ).forces
         mu = forces / np.broadcast_to(patch.normal_load_n, gam.shape[:1])[:, None]
-        if self.falling_creepage == "per-direction":
-            mu = mu * _falling_scale(self.law, gam, c)
+        mu = mu * self.direction_scale(gam, c)
         return mu[0] if single else mu
 
 

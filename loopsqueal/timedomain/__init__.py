@@ -10,6 +10,7 @@ from loopsqueal.timedomain.signals import (
     PoleFit,
     amplitude_spectrum,
     fit_poles,
+    fit_weights,
     limit_cycle,
     peak_frequency,
 )
@@ -36,6 +37,7 @@ __all__ = [
     "PoleFit",
     "amplitude_spectrum",
     "fit_poles",
+    "fit_weights",
     "limit_cycle",
     "peak_frequency",
     "SimulationResult",

@@ -11,8 +11,10 @@ Jacobian ``du/dy``.
     (so that ``dN/d delta = k_H`` at the steady state), and ``N = 0`` when the bodies separate
     (loss of contact). Tangential: ``F_t = N mu(gamma0 + v^s / V0, N)`` with the *same* creep-force
     model the frequency domain linearises (FASTSIM with falling friction by default), the Hertz
-    semi-axes following the load as ``N^(1/3)``. The Jacobian is by one-sided differences of FASTSIM
-    (steps as :mod:`loopsqueal.contact.linearise`), all states of a step in one vectorised call.
+    semi-axes following the load as ``N^(1/3)``. FASTSIM contacts are evaluated on a precomputed
+    smooth surface of FASTSIM (:mod:`.friction_surface`: exact value and slope at the steady state,
+    error reported) unless ``surface_nodes=None``. The Jacobian is by one-sided differences (steps as
+    :mod:`loopsqueal.contact.linearise`), all states of a step in one vectorised call.
 :class:`LinearContactLaw`
     The linearisation itself, ``f_t = K1 v^s + k2c k_H delta``, ``f_3 = k_H delta`` (thesis eqs
     6.36-6.42): a prescribed case runs as a linear simulation with it.
@@ -24,9 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from loopsqueal.contact.creep_force import ContactPatch
+from loopsqueal.contact.creep_force import ContactPatch, FastsimCreepForce
 from loopsqueal.contact.hertz import hertz_contact, hertz_semi_axes, shear_modulus
 from loopsqueal.contact.kalker import kalker_coefficients
+from loopsqueal.timedomain.friction_surface import DEFAULT_NODES, FastsimSurface
 from loopsqueal.validation import InputError, require_array, require_positive
 
 __all__ = ["LinearContactLaw", "NonlinearContactLaw", "FrictionLawSpec"]
@@ -134,11 +137,15 @@ class NonlinearContactLaw:
         Linearised Hertz stiffnesses k_H [N/m] at N0 (fix ``delta0 = 1.5 N0 / k_H``).
     v0_m_s : float
         Rolling speed V0 [m/s].
+    surface_nodes : int or None
+        Nodes per axis of the precomputed FASTSIM surface of each FASTSIM contact
+        (:class:`~.friction_surface.FastsimSurface`, value and slope exact at the steady state, its
+        error in :meth:`surface_report`); ``None`` calls FASTSIM itself at every step.
     """
 
     is_linear = False
 
-    def __init__(self, specs, normal_load_n, stiffness_n_per_m, v0_m_s):
+    def __init__(self, specs, normal_load_n, stiffness_n_per_m, v0_m_s, *, surface_nodes=DEFAULT_NODES):
         self.specs = tuple(specs)
         n_c = len(self.specs)
         if n_c == 0:
@@ -178,6 +185,16 @@ class NonlinearContactLaw:
         self._b1 = np.array(b0)
         self._g = np.array(g)
         self._coef = coef
+        self._surfaces = [None] * n_c
+        if surface_nodes is not None:
+            for c, s in enumerate(self.specs):
+                if s is not None and isinstance(s.model, FastsimCreepForce):
+                    self._surfaces[c] = FastsimSurface(
+                        s.model, a0[c], b0[c], g[c], coef[c],
+                        anchor_creepage=self.gamma0[c], anchor_load_n=self.n0[c],
+                        anchor_steps=np.maximum(_REL * np.abs(self.gamma0[c]), _FLOOR),
+                        nodes=surface_nodes,
+                    )  # fmt: skip
         self.mu0 = self._mu(self.gamma0, self.n0, np.arange(n_c))
         self.f0 = self.n0[:, None] * self.mu0
 
@@ -186,6 +203,13 @@ class NonlinearContactLaw:
         """Number of contacts."""
         return len(self.specs)
 
+    def surface_report(self) -> list:
+        """Per contact: the FASTSIM surface's accuracy report and fallback count, or None (direct)."""
+        return [
+            None if sf is None else {**sf.report, "fallback_states": sf.fallback_states}
+            for sf in self._surfaces
+        ]
+
     def _mu(self, gamma, load, which):
         """mu at creepage rows ``gamma`` (k, 3), loads (k,) > 0, for contacts ``which`` (k,)."""
         out = np.empty_like(gamma)
@@ -193,6 +217,9 @@ class NonlinearContactLaw:
             sel = which == c
             if self.specs[c] is None:
                 out[sel] = 0.0
+                continue
+            if self._surfaces[c] is not None:
+                out[sel] = self._surfaces[c].mu(gamma[sel], load[sel])
                 continue
             scale = np.cbrt(load[sel])
             cf = self._coef[c]

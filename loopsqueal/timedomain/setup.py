@@ -7,7 +7,8 @@ tables of the file are read again (``load_case`` keeps only the linearisation): 
 validated by ``load_case`` (or taken from the case dictionary a study drew, ``raw``).
 
 * Every contact ``prescribed`` -> :class:`~.contact_law.LinearContactLaw` (a linear simulation).
-* Every contact with a friction law -> :class:`~.contact_law.NonlinearContactLaw`.
+* Every contact with a friction law -> :class:`~.contact_law.NonlinearContactLaw` (FASTSIM on its
+  precomputed surface, :mod:`.friction_surface`, unless ``surface_nodes=None``).
 * A mix is refused (a linear law cannot lose contact while the other saturates).
 
 A track is replaced by its rational fit at the rail contact points
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loopsqueal.timedomain.contact_law import FrictionLawSpec, LinearContactLaw, NonlinearContactLaw
+from loopsqueal.timedomain.friction_surface import DEFAULT_NODES
 from loopsqueal.timedomain.plant import build_plant
 from loopsqueal.validation import InputError, require_positive
 
@@ -93,7 +95,9 @@ def _specs(case, raw=None) -> list:
     return out
 
 
-def setup_from_loop(loop, *, specs=None, rail_model=None, f_max_hz=None, title="") -> SimulationSetup:
+def setup_from_loop(
+    loop, *, specs=None, rail_model=None, f_max_hz=None, title="", surface_nodes=DEFAULT_NODES
+) -> SimulationSetup:
     """Set up a loop: ``specs`` None -> linear law from the loop's linearisations, else nonlinear.
 
     Parameters
@@ -104,6 +108,9 @@ def setup_from_loop(loop, *, specs=None, rail_model=None, f_max_hz=None, title="
         Required when ``loop`` has a rail (the loop's own rail mobility is not state space).
     f_max_hz : float, optional
         Highest frequency kept [Hz]; default the top of the rail-fit band or 1.25 x the top mode.
+    surface_nodes : int or None
+        Nodes per axis of the FASTSIM surface (:mod:`.friction_surface`); None calls FASTSIM itself
+        at every step.
     """
     if not loop.rail_is_rigid and rail_model is None:
         raise InputError("rail_model is missing: a loop with a track needs its rational fit")
@@ -113,13 +120,15 @@ def setup_from_loop(loop, *, specs=None, rail_model=None, f_max_hz=None, title="
         k1 = np.array([c.k1(loop.v0_m_s) for c in loop.contacts])
         law = LinearContactLaw(k1, loop.k2c_vectors, kh, n0)
     else:
-        law = NonlinearContactLaw(specs, n0, kh, loop.v0_m_s)
+        law = NonlinearContactLaw(specs, n0, kh, loop.v0_m_s, surface_nodes=surface_nodes)
     top = 1.25 * float(np.max(loop.wheel_freq_hz))
     fmax = top if f_max_hz is None else require_positive("f_max_hz", f_max_hz)
     return SimulationSetup(loop, build_plant(loop, rail_model), law, rail_model, fmax, title)
 
 
-def setup_from_case(case, *, raw=None, fit_band_hz=None, n_pairs=None) -> SimulationSetup:
+def setup_from_case(
+    case, *, raw=None, fit_band_hz=None, n_pairs=None, surface_nodes=DEFAULT_NODES
+) -> SimulationSetup:
     """Set up a :class:`~loopsqueal.loop.case.SquealCase` (see module docstring).
 
     Parameters
@@ -131,6 +140,8 @@ def setup_from_case(case, *, raw=None, fit_band_hz=None, n_pairs=None) -> Simula
         Rail-fit band [Hz] (default :func:`default_fit_band_hz`).
     n_pairs : int, optional
         Order of the rail fit (default: automatic).
+    surface_nodes : int or None
+        As :func:`setup_from_loop`.
     """
     loop = case.loop()
     specs = _specs(case, raw)
@@ -163,4 +174,5 @@ def setup_from_case(case, *, raw=None, fit_band_hz=None, n_pairs=None) -> Simula
         rail_model=rail_model,
         f_max_hz=f_max,
         title=case.title,
+        surface_nodes=surface_nodes,
     )

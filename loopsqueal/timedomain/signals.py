@@ -4,7 +4,8 @@
   estimating parameters of exponentially damped/undamped sinusoids in noise", *IEEE Trans. ASSP* 38
   (1990) 814-824), multichannel: the complex frequencies ``s_i`` and amplitudes of the damped
   sinusoids that make up a window of the signals. The growth rate and frequency of the linear regime
-  are those of the component with the largest amplitude at the end of the window.
+  are those of the component with the largest amplitude at the end of the window. Channels are
+  weighted by :func:`fit_weights` (a common scale per physical unit, negligible channels dropped).
 * :func:`limit_cycle` -- peak amplitudes per period of the dominant channel; a limit cycle is declared
   when the last ``n_periods`` peaks vary by less than ``tolerance`` (relative) and have grown well
   beyond the initial disturbance.
@@ -19,7 +20,15 @@ import numpy as np
 
 from loopsqueal.validation import InputError
 
-__all__ = ["PoleFit", "fit_poles", "LimitCycle", "limit_cycle", "amplitude_spectrum", "peak_frequency"]
+__all__ = [
+    "PoleFit",
+    "fit_poles",
+    "fit_weights",
+    "LimitCycle",
+    "limit_cycle",
+    "amplitude_spectrum",
+    "peak_frequency",
+]
 
 
 @dataclass(frozen=True)
@@ -50,11 +59,17 @@ class PoleFit:
         return complex(self.poles[idx[int(np.argmax(self.end_amplitude[idx]))]])
 
 
-def fit_poles(time_s, signals, *, order: int | None = None, max_samples: int = 900, rel_tol=1e-7) -> PoleFit:
+def fit_poles(
+    time_s, signals, *, order: int | None = None, max_samples: int = 900, rel_tol=1e-7, weights=None
+) -> PoleFit:
     """Matrix-pencil fit of ``signals`` (n_t, n_ch) sampled at uniform ``time_s`` (n_t,).
 
     Parameters
     ----------
+    weights : array_like (n_ch,), optional
+        Channel weights; default: each channel scaled to a peak of 1 (equal weight). Equal weight lets a
+        channel that holds only numerical noise (a direction the motion hardly excites) spoil the fit:
+        :func:`fit_weights` gives physical weights instead.
     order : int, optional
         Number of exponentials (complex, conjugates counted); default: the singular values above
         ``rel_tol`` times the largest.
@@ -69,7 +84,13 @@ def fit_poles(time_s, signals, *, order: int | None = None, max_samples: int = 9
     if t.ndim != 1 or x.shape[0] != t.size or t.size < 20:
         raise InputError(f"signals shape {x.shape} / time {t.shape}: expected >= 20 samples, time first")
     dt = t[1] - t[0]
-    x = x / np.maximum(np.abs(x).max(axis=0), 1e-300)  # equal weight per channel
+    if weights is None:
+        x = x / np.maximum(np.abs(x).max(axis=0), 1e-300)  # equal weight per channel
+    else:
+        w = np.asarray(weights, float)
+        if w.shape != (x.shape[1],) or not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
+            raise InputError(f"weights = {weights!r}: expected {x.shape[1]} finite values >= 0, not all 0")
+        x = (x * w)[:, w > 0]
     step = max(1, int(np.ceil(t.size / max_samples)))
     xs = x[::step]
     ts = t[::step]
@@ -92,6 +113,37 @@ def fit_poles(time_s, signals, *, order: int | None = None, max_samples: int = 9
     end = np.linalg.norm(amp, axis=1) * np.abs(np.exp(s * (ts[-1] - ts[0])))
     keep = s.imag >= 0
     return PoleFit(s[keep], end[keep], (float(t[0]), float(t[-1])))
+
+
+def fit_weights(signals, groups, *, floor: float = 1e-2) -> np.ndarray:
+    """Channel weights for :func:`fit_poles`: one common scale per group of like channels.
+
+    Parameters
+    ----------
+    signals : array_like (n_t, n_ch)
+    groups : array_like of int (n_ch,)
+        Group of each channel (channels of one physical unit, e.g. translational sliding velocities
+        [m/s] in one group, spin velocities [rad/s] in another).
+    floor : float
+        Channels whose peak is below ``floor`` times their group's largest peak get weight 0.
+
+    Returns
+    -------
+    numpy.ndarray (n_ch,)
+        ``1 / (group peak)`` for the channels kept, 0 for the others.
+    """
+    x = np.asarray(signals, float)
+    grp = np.asarray(groups)
+    if x.ndim != 2 or grp.shape != (x.shape[1],):
+        raise InputError(f"groups has shape {grp.shape}: expected one group per channel ({x.shape[1]})")
+    peak = np.abs(x).max(axis=0)
+    w = np.zeros(x.shape[1])
+    for g in np.unique(grp):
+        sel = grp == g
+        top = peak[sel].max()
+        if top > 0:
+            w[sel] = np.where(peak[sel] >= floor * top, 1.0 / top, 0.0)
+    return w
 
 
 @dataclass(frozen=True)

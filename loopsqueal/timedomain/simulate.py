@@ -18,7 +18,13 @@ import numpy as np
 
 from loopsqueal.timedomain.integrate import discretise_loop, integrate_loop
 from loopsqueal.timedomain.radiation import sound_pressure_level
-from loopsqueal.timedomain.signals import amplitude_spectrum, fit_poles, limit_cycle, peak_frequency
+from loopsqueal.timedomain.signals import (
+    amplitude_spectrum,
+    fit_poles,
+    fit_weights,
+    limit_cycle,
+    peak_frequency,
+)
 from loopsqueal.validation import InputError, require_positive
 
 __all__ = ["SimulationResult", "simulate", "dominant_pole"]
@@ -218,6 +224,7 @@ def simulate(
     if not isinstance(seed, int | np.integer):
         raise InputError(f"seed = {seed!r}: expected an integer")
     plant, law, loop = setup.plant, setup.law, setup.loop
+    n_c = law.n_contacts
     dt = 1.0 / (points_per_period * setup.f_max_hz)
     n_steps = int(np.ceil(duration / dt))
     if law.is_linear:
@@ -231,7 +238,6 @@ def simulate(
     v = plant.wheel_shapes @ p0
     x0[plant.n_modes : 2 * plant.n_modes] = p0 * amp / max(np.sqrt(np.mean(v**2)), 1e-300)
     raw = integrate_loop(disc, law, x0, n_steps, record_every=record_every, jacobian_every=jacobian_every)
-    n_c = law.n_contacts
     vs = raw.outputs[:, :, :3]
     u_flat = raw.forces.reshape(raw.time_s.size, -1)
     wheel_v = plant.wheel_velocity(raw.states)
@@ -242,7 +248,9 @@ def simulate(
     # a low pencil order (two per wheel mode, a few spare, at most 24) filters the broadband content the
     # rail model and FASTSIM's element switching put in the record (Hua & Sarkar's SVD truncation)
     order = min(2 * plant.n_modes + 6, 24)
-    growth = fit_poles(raw.time_s[win], vs.reshape(vs.shape[0], -1)[win], order=order)
+    fit_ch = vs.reshape(vs.shape[0], -1)[win]
+    groups = np.tile([0, 0, 1], n_c)  # translational [m/s] and spin [rad/s] sliding velocities
+    growth = fit_poles(raw.time_s[win], fit_ch, order=order, weights=fit_weights(fit_ch, groups))
     lam = np.linalg.eigvals(disc.a_cl)
     lam = lam[np.abs(lam) > 1e-6 * np.abs(lam).max()]
     model_pole = dominant_pole(lam)
@@ -313,5 +321,6 @@ def simulate(
             "seed": int(seed),
             "min_sliding_ratio": min_ratio,
             "f_max_hz": float(setup.f_max_hz),
+            **({"friction_surface": law.surface_report()} if hasattr(law, "surface_report") else {}),
         },
     )
