@@ -27,8 +27,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from loopsqueal.validation import InputError, require_finite, require_positive
+from loopsqueal.wheel.fe.block_ring import BlockRingMaterial
 from loopsqueal.wheel.fe.material import SIRIO_RUBBER, STEEL, IsotropicMaterial
-from loopsqueal.wheel.fe.mesh import SectionMesh, mesh_patches
+from loopsqueal.wheel.fe.mesh import MATERIAL_TYPES, SectionMesh, mesh_patches
+from loopsqueal.wheel.fe.orthotropic import OrthotropicMaterial
 from loopsqueal.wheel.section_parts import (
     SectionPoints,
     check_inside,
@@ -262,8 +264,12 @@ class ResilientSection:
         Hub dimensions [m]; the bore is clamped.
     element_size_m : float
         Target element edge length [m].
-    steel, rubber : IsotropicMaterial
-        Materials; the rubber density is the thesis' equivalent 1000 kg/m^3 (section 3.1.1).
+    steel : IsotropicMaterial
+        Material of the tyre, flange, rim foot, web and hub.
+    rubber : IsotropicMaterial, OrthotropicMaterial or BlockRingMaterial
+        The resilient layer: a continuous isotropic ring with the thesis' equivalent density 1000 kg/m^3
+        (section 3.1.1), or the effective medium of separate blocks
+        (:class:`~loopsqueal.wheel.fe.block_ring.BlockRingMaterial`).
     """
 
     nominal_radius_m: float = 0.33
@@ -285,7 +291,7 @@ class ResilientSection:
     hub_offset_m: float = -0.010
     element_size_m: float = 0.008
     steel: IsotropicMaterial = field(default=STEEL)
-    rubber: IsotropicMaterial = field(default=SIRIO_RUBBER)
+    rubber: IsotropicMaterial | OrthotropicMaterial | BlockRingMaterial = field(default=SIRIO_RUBBER)
 
     def __post_init__(self):
         for name in (
@@ -308,9 +314,12 @@ class ResilientSection:
             require_positive(name, getattr(self, name))
         for name in ("rubber_offset_m", "web_offset_m", "hub_offset_m"):
             require_finite(name, getattr(self, name))
-        for name in ("steel", "rubber"):
-            if not isinstance(getattr(self, name), IsotropicMaterial):
-                raise InputError(f"{name} = {getattr(self, name)!r}: expected an IsotropicMaterial")
+        if not isinstance(self.steel, IsotropicMaterial):
+            raise InputError(f"steel = {self.steel!r}: expected an IsotropicMaterial")
+        if not isinstance(self.rubber, MATERIAL_TYPES):
+            raise InputError(
+                f"rubber = {self.rubber!r}: expected one of " + ", ".join(t.__name__ for t in MATERIAL_TYPES)
+            )
         if self.flange_tip_width_m > self.flange_width_m:
             raise InputError(
                 f"flange_tip_width_m = {self.flange_tip_width_m!r}: expected <= flange_width_m "

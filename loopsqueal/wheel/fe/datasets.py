@@ -17,6 +17,7 @@ from importlib import resources
 from pathlib import Path
 
 from loopsqueal.validation import InputError
+from loopsqueal.wheel.fe.block_ring import BlockRingMaterial
 from loopsqueal.wheel.fe.material import IsotropicMaterial
 from loopsqueal.wheel.fe.model import FEMode, FEWheel, solve_wheel
 from loopsqueal.wheel.fe.updating import MeasuredMode, UpdateResult, match_modes, update_section
@@ -43,6 +44,8 @@ def _section_class(kind: str):
     from loopsqueal.wheel.sections import MonoblocSection, ResilientSection
 
     return {"monobloc": MonoblocSection, "resilient": ResilientSection}[kind]
+
+
 _TOP_KEYS = {
     "name",
     "kind",
@@ -56,6 +59,13 @@ _TOP_KEYS = {
     "damping",
 }
 _MATERIAL_KEYS = {"youngs_modulus_pa", "poisson_ratio", "density_kg_m3"}
+_BLOCK_RING_KEYS = {
+    "block_youngs_modulus_pa",
+    "block_poisson_ratio",
+    "block_density_kg_m3",
+    "fill_fraction",
+    "residual_fraction",
+}
 
 
 def dataset_dir() -> Path:
@@ -90,12 +100,22 @@ def load_parameters(name_or_path) -> dict:
     return params
 
 
-def _material(table: dict, name: str, where: str) -> IsotropicMaterial:
+def _material(table: dict, name: str, where: str, *, block_ring_allowed: bool = False):
+    """Isotropic material, or (for the rubber layer) a smeared block ring when its keys are given."""
+    if block_ring_allowed and set(table) & (_BLOCK_RING_KEYS - _MATERIAL_KEYS):
+        unknown = set(table) - _BLOCK_RING_KEYS
+        if unknown:
+            raise InputError(
+                f"{where}: unknown keys {sorted(unknown)} in [{name}] (a block ring); expected "
+                f"{sorted(_BLOCK_RING_KEYS)}"
+            )
+        return BlockRingMaterial(name=name, **table)
     unknown = set(table) - _MATERIAL_KEYS
     if unknown:
-        raise InputError(
-            f"{where}: unknown keys {sorted(unknown)} in [{name}]; expected {sorted(_MATERIAL_KEYS)}"
-        )
+        expected = sorted(_MATERIAL_KEYS)
+        if block_ring_allowed:
+            expected = f"{expected} (isotropic) or {sorted(_BLOCK_RING_KEYS)} (block ring)"
+        raise InputError(f"{where}: unknown keys {sorted(unknown)} in [{name}]; expected {expected}")
     return IsotropicMaterial(name=name, **table)
 
 
@@ -116,7 +136,7 @@ def section_from_parameters(params: dict, *, element_size_m: float | None = None
     if "rubber" in params:
         if params["kind"] != "resilient":
             raise InputError(f"{where}: [rubber] given for a {params['kind']} wheel")
-        kwargs["rubber"] = _material(params["rubber"], "rubber", where)
+        kwargs["rubber"] = _material(params["rubber"], "rubber", where, block_ring_allowed=True)
     return cls(**kwargs)
 
 

@@ -6,10 +6,11 @@ Displacements of harmonic n in cylindrical components (u_r, u_theta, u_z) are ex
     u_r = U_r(r, z) cos(n theta),  u_theta = U_theta(r, z) sin(n theta),  u_z = U_z(r, z) cos(n theta)
 
 and the antisymmetric member ("sin") is the same field turned by a quarter wavelength,
-(U_r sin, -U_theta cos, U_z sin). For an isotropic axisymmetric body both members have the same
-section matrices, so one real 3-DOF-per-node problem per n gives both (thesis section 3: axisymmetric
-ANSYS models). For n = 0 the same matrices decouple into the (U_r, U_z) breathing/axial family and
-the U_theta torsional family.
+(U_r sin, -U_theta cos, U_z sin). For an axisymmetric body of isotropic or cylindrically orthotropic
+materials (principal axes r, z, theta: no coupling of the normal strains and g_rz, which carry
+cos, with g_rt and g_zt, which carry sin) both members have the same section matrices, so one real
+3-DOF-per-node problem per n gives both (thesis section 3: axisymmetric ANSYS models). For n = 0 the
+same matrices decouple into the (U_r, U_z) breathing/axial family and the U_theta torsional family.
 
 Strains (Voigt order rr, zz, theta-theta, rz, r-theta, z-theta, engineering shears), with the common
 cos/sin factor removed::
@@ -27,6 +28,11 @@ Volumetric locking of the nearly incompressible rubber is avoided by the mixed Q
 discontinuous per element, p = p0 + p1 (r - r_c) + p2 (z - z_c), condensed out at element level. The
 volumetric strain entering the bulk energy is its L2 projection (weight r dA) onto that pressure
 space (B-bar); the deviatoric energy uses the full strain. The same element is used for steel.
+Regions given by a general constitutive matrix D (an orthotropic material, or the smeared layer of
+separate rubber blocks, :mod:`~loopsqueal.wheel.fe.block_ring`) use the plain displacement
+formulation ``int B^T D B r dA``: such a layer is effectively compressible (its voids take the volume
+change), so it does not lock, and the mixed condensation -- built on the split of an isotropic energy
+into deviatoric and bulk parts -- does not apply to it.
 Nodes must lie off the axis (r > 0): wheel sections always have a bore.
 """
 
@@ -157,7 +163,15 @@ def strain_matrices(geom, harmonic: int):
 VOLUMETRIC = ("projected", "full")
 
 
-def element_matrices(coords, shear_pa, bulk_pa, density, harmonic: int, volumetric: str = "projected"):
+def element_matrices(
+    coords,
+    shear_pa,
+    bulk_pa,
+    density,
+    harmonic: int,
+    volumetric: str = "projected",
+    constitutive_pa=None,
+):
     """Return element stiffness and consistent mass matrices of harmonic ``harmonic``.
 
     Parameters
@@ -172,6 +186,14 @@ def element_matrices(coords, shear_pa, bulk_pa, density, harmonic: int, volumetr
         "projected" is the Q9/3 mixed element (default, locking-free); "full" integrates the bulk
         energy of the plain displacement element with 3x3 Gauss points (locks when nu -> 0.5; kept to
         show the difference).
+    constitutive_pa : numpy.ndarray, shape (n_el, 6, 6), optional
+        A general (e.g. cylindrically orthotropic) constitutive matrix D [Pa] per element in the Voigt
+        order of the module notes, added as the plain displacement-formulation energy
+        ``int B^T D B r dA`` (3x3 Gauss). Elements described this way carry zero ``shear_pa`` and
+        ``bulk_pa``. The plain formulation is only safe for an effectively compressible medium -- a
+        matrix whose smallest eigenvalue is not orders of magnitude below its largest -- such as the
+        smeared layer of separate rubber blocks (:mod:`~loopsqueal.wheel.fe.block_layer`), whose voids
+        free the volume change; a near-incompressible isotropic solid must use the mixed path above.
 
     Returns
     -------
@@ -207,6 +229,14 @@ def element_matrices(coords, shear_pa, bulk_pa, density, harmonic: int, volumetr
     else:
         raise InputError(f"volumetric = {volumetric!r}: expected one of {VOLUMETRIC}")
     k_el = weight * (shear_pa[:, None, None] * k_dev + bulk_pa[:, None, None] * k_vol)
+    if constitutive_pa is not None:
+        d = np.asarray(constitutive_pa, dtype=float)
+        if d.shape != (coords.shape[0], 6, 6):
+            raise InputError(f"constitutive_pa has shape {d.shape}: expected ({coords.shape[0]}, 6, 6)")
+        active = np.flatnonzero(np.abs(d).reshape(d.shape[0], -1).max(axis=1) > 0.0)
+        k_el[active] += weight * np.einsum(
+            "eq,eqia,eij,eqjb->eab", dv[active], b[active], d[active], b[active], optimize=True
+        )
     nn = np.einsum("eq,qa,qb->eab", dv * density[:, None], geom["n"], geom["n"])
     m_el = np.zeros((coords.shape[0], 9, 3, 9, 3))
     for c in range(3):

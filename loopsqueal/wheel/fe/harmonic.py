@@ -47,7 +47,8 @@ def assemble(mesh: SectionMesh, harmonic: int, *, volumetric: str = "projected")
     """
     n = _require_harmonic(harmonic)
     g, kappa, rho = mesh.material_arrays()
-    k_el, m_el = element_matrices(mesh.element_coords(), g, kappa, rho, n, volumetric)
+    d = mesh.constitutive_arrays()  # orthotropic / block-ring regions, plain displacement element
+    k_el, m_el = element_matrices(mesh.element_coords(), g, kappa, rho, n, volumetric, d)
     dofs = (3 * mesh.elements[:, :, None] + np.arange(3)[None, None, :]).reshape(-1, 27)
     rows = np.repeat(dofs, 27, axis=1).ravel()
     cols = np.tile(dofs, (1, 27)).ravel()

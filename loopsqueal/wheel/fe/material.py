@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from loopsqueal.validation import InputError, require_in_range, require_positive
 
 __all__ = ["IsotropicMaterial", "STEEL", "SIRIO_RUBBER"]
@@ -54,6 +56,18 @@ class IsotropicMaterial:
     def bulk_modulus_pa(self) -> float:
         """Bulk modulus kappa = E / (3 (1 - 2 nu)) [Pa]."""
         return self.youngs_modulus_pa / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+    def constitutive_matrix(self) -> np.ndarray:
+        """Return D = lambda m m^T + G diag(2, 2, 2, 1, 1, 1) (6, 6) [Pa].
+
+        Voigt order rr, zz, tt, rz, rt, zt with engineering shears (the element's order);
+        lambda = kappa - 2 G / 3. The FE uses this only for reporting and tests: isotropic regions are
+        integrated by the mixed element from G and kappa (locking-free).
+        """
+        g, lam = self.shear_modulus_pa, self.bulk_modulus_pa - 2.0 * self.shear_modulus_pa / 3.0
+        d = np.diag([2.0 * g, 2.0 * g, 2.0 * g, g, g, g])
+        d[:3, :3] += lam
+        return d
 
 
 STEEL = IsotropicMaterial(210e9, 0.3, 7850.0, "steel")

@@ -14,10 +14,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from loopsqueal.validation import InputError, require_array
+from loopsqueal.wheel.fe.block_ring import BlockRingMaterial
 from loopsqueal.wheel.fe.element import NODE_XI
 from loopsqueal.wheel.fe.material import IsotropicMaterial
+from loopsqueal.wheel.fe.orthotropic import OrthotropicMaterial
 
-__all__ = ["Patch", "quad_patch", "SectionMesh", "mesh_patches", "rectangle_mesh"]
+__all__ = ["MATERIAL_TYPES", "Patch", "quad_patch", "SectionMesh", "mesh_patches", "rectangle_mesh"]
+
+MATERIAL_TYPES = (IsotropicMaterial, OrthotropicMaterial, BlockRingMaterial)
+"""Materials a region may have: isotropic regions use the mixed element, the others their D matrix."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +86,7 @@ class SectionMesh:
     region_names : tuple of str
         Region names.
     materials : dict
-        Region name -> :class:`IsotropicMaterial`.
+        Region name -> one of :data:`MATERIAL_TYPES` (isotropic, orthotropic or a smeared block ring).
     clamped_nodes : numpy.ndarray of int
         Nodes whose three displacement components are fixed (e.g. the hub bore).
     """
@@ -105,8 +110,11 @@ class SectionMesh:
         if elements.min() < 0 or elements.max() >= nodes.shape[0]:
             raise InputError("elements: node index out of range")
         for name in self.region_names:
-            if not isinstance(self.materials.get(name), IsotropicMaterial):
-                raise InputError(f"materials[{name!r}]: expected an IsotropicMaterial")
+            if not isinstance(self.materials.get(name), MATERIAL_TYPES):
+                raise InputError(
+                    f"materials[{name!r}] = {self.materials.get(name)!r}: expected one of "
+                    + ", ".join(t.__name__ for t in MATERIAL_TYPES)
+                )
         reg = np.asarray(self.element_region)
         if reg.shape != (elements.shape[0],) or reg.min() < 0 or reg.max() >= len(self.region_names):
             raise InputError("element_region: expected one valid region index per element")
@@ -126,12 +134,31 @@ class SectionMesh:
         return self.nodes[self.elements]
 
     def material_arrays(self):
-        """Return per-element shear modulus [Pa], bulk modulus [Pa] and density [kg/m^3]."""
+        """Return per-element shear modulus [Pa], bulk modulus [Pa] and density [kg/m^3].
+
+        Shear and bulk moduli are those of isotropic regions (the mixed element); elements of
+        orthotropic or block-ring regions get 0 there and their stiffness from
+        :meth:`constitutive_arrays`.
+        """
         mats = [self.materials[name] for name in self.region_names]
-        g = np.array([m.shear_modulus_pa for m in mats])[self.element_region]
-        k = np.array([m.bulk_modulus_pa for m in mats])[self.element_region]
+        iso = [isinstance(m, IsotropicMaterial) for m in mats]
+        g = np.array([m.shear_modulus_pa if i else 0.0 for m, i in zip(mats, iso, strict=True)])
+        k = np.array([m.bulk_modulus_pa if i else 0.0 for m, i in zip(mats, iso, strict=True)])
         rho = np.array([m.density_kg_m3 for m in mats])[self.element_region]
-        return g, k, rho
+        return g[self.element_region], k[self.element_region], rho
+
+    def constitutive_arrays(self):
+        """Return the D matrices (n_el, 6, 6) [Pa] of non-isotropic regions (zero elsewhere), or None.
+
+        None when every region is isotropic (the whole mesh uses the mixed element).
+        """
+        mats = [self.materials[name] for name in self.region_names]
+        if all(isinstance(m, IsotropicMaterial) for m in mats):
+            return None
+        d = np.array(
+            [np.zeros((6, 6)) if isinstance(m, IsotropicMaterial) else m.constitutive_matrix() for m in mats]
+        )
+        return d[self.element_region]
 
     def boundary_edges(self) -> np.ndarray:
         """Return the free (surface) edges as (n_edges, 3) node triples (end, middle, end)."""
@@ -170,7 +197,7 @@ def mesh_patches(patches, materials: dict, *, clamp=None, tolerance_m: float = 1
     ----------
     patches : sequence of Patch
     materials : dict
-        Region name -> IsotropicMaterial, for every region used by the patches.
+        Region name -> material (:data:`MATERIAL_TYPES`), for every region used by the patches.
     clamp : callable, optional
         ``clamp(nodes) -> bool mask`` of nodes to clamp (all three components).
     tolerance_m : float

@@ -4,7 +4,8 @@ Thesis section 3.1.1 tunes the rubber E and nu by minimising the squared frequen
 chosen modes, ``e_tot = sum_i (f_n,i(E, nu) - f_e,i)^2`` (eqs 3.1, 3.6), on a grid. Generalised here:
 
 * any numeric field of a section (dimensions) or of its materials (``"rubber.youngs_modulus_pa"``,
-  ``"rubber.poisson_ratio"``) can be a parameter, within bounds;
+  ``"rubber.poisson_ratio"``; for a smeared block ring ``"rubber.block_youngs_modulus_pa"``,
+  ``"rubber.fill_fraction"``) can be a parameter, within bounds;
 * modes are matched by their label ``(n, family, nodal circles)`` (:class:`MeasuredMode`), not by order;
 * the residual of mode i is ``(f_FE,i - f_e,i) / f_e,i`` (relative, so that a 500 Hz and a 7 kHz mode
   weigh alike; ``relative=False`` gives the thesis' absolute Hz of eq. 3.6), minimised with
@@ -22,7 +23,7 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 
 from loopsqueal.validation import InputError, require_choice, require_positive
-from loopsqueal.wheel.fe.material import IsotropicMaterial
+from loopsqueal.wheel.fe.mesh import MATERIAL_TYPES
 from loopsqueal.wheel.fe.model import FEWheel, solve_wheel
 from loopsqueal.wheel.labels import FAMILIES
 
@@ -152,12 +153,15 @@ def _resolve(section, name):
     names = {f.name for f in fields(section)}
     if "." in name:
         mat_field, attr = name.split(".", 1)
-        if mat_field not in names or not isinstance(getattr(section, mat_field), IsotropicMaterial):
+        if mat_field not in names or not isinstance(getattr(section, mat_field), MATERIAL_TYPES):
             raise InputError(f"parameter {name!r}: {mat_field!r} is not a material of the section")
-        if attr not in {f.name for f in fields(IsotropicMaterial)} or attr == "name":
-            raise InputError(f"parameter {name!r}: {attr!r} is not a numeric material constant")
-        return getattr(section, mat_field), attr
-    if name not in names or isinstance(getattr(section, name), IsotropicMaterial):
+        material = getattr(section, mat_field)
+        if attr not in {f.name for f in fields(material)} or attr == "name":
+            raise InputError(
+                f"parameter {name!r}: {attr!r} is not a numeric constant of {type(material).__name__}"
+            )
+        return material, attr
+    if name not in names or isinstance(getattr(section, name), MATERIAL_TYPES):
         raise InputError(f"parameter {name!r}: expected a numeric field of {type(section).__name__}")
     return section, name
 
