@@ -24,7 +24,9 @@ construction**.
 
 Passivity (the model absorbs power for every force history) means the Hermitian part of the
 mobility, which for a reciprocal (symmetric) matrix is ``Re Y(j omega)``, is positive semi-definite
-at every frequency. It is checked on a dense grid: logarithmic from far below to far above the band,
+at every frequency. It is certified exactly by the Hamiltonian-matrix test
+(:meth:`RationalMobility.passivity_certificate`) and, for the enforcement, checked on a dense grid:
+logarithmic from far below to far above the band,
 plus, around every pole, points spread over +-4 half-power bandwidths (a violation of a rational
 model is a smooth bump no narrower than the bandwidth of its nearest pole). Violations are removed
 by residue perturbation (Gustavsen & Semlyen, "Enforcing passivity for admittance matrices
@@ -44,7 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loopsqueal.rail.rational_passivity import enforce_passivity as _enforce_passivity
-from loopsqueal.rail.rational_passivity import passivity_grid_hz
+from loopsqueal.rail.rational_passivity import hamiltonian_crossings_hz, passivity_grid_hz
 from loopsqueal.validation import InputError, require_array, require_positive
 
 __all__ = ["RationalMobility", "fit_rational_mobility", "fit_track_contact_mobility", "passivity_grid_hz"]
@@ -205,6 +207,18 @@ class RationalMobility:
             outputs=[f"vr[{i}]" for i in range(m)],
             name=name,
         )
+
+    def passivity_certificate(self, shift_rel: float = 1e-9) -> dict:
+        """Exact (Hamiltonian) passivity test, at every frequency rather than on a grid.
+
+        Checks that ``Re Y(j omega) > -shift I`` everywhere, ``shift = shift_rel * max |Y|`` over the
+        fit data (:func:`~loopsqueal.rail.rational_passivity.hamiltonian_crossings_hz`; the shift makes
+        the test usable when ``D`` is singular). Returns ``certified``, ``shift`` [m/(N s)] and the
+        ``crossings_hz`` found (empty when certified).
+        """
+        shift = require_positive("shift_rel", shift_rel) * float(np.abs(self.evaluate(self.freq_hz)).max())
+        crossings = hamiltonian_crossings_hz(*self.state_matrices(), shift=shift)
+        return {"certified": bool(crossings.size == 0), "shift": shift, "crossings_hz": crossings.tolist()}
 
     def summary(self) -> dict:
         """Order, errors and passivity as a JSON-friendly dict."""

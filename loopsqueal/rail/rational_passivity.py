@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["passivity_grid_hz", "enforce_passivity"]
+__all__ = ["passivity_grid_hz", "enforce_passivity", "hamiltonian_crossings_hz"]
 
 
 def passivity_grid_hz(model_poles: np.ndarray, band_hz) -> np.ndarray:
@@ -88,3 +88,60 @@ def enforce_passivity(model, lhs, upper, m, band, max_iter, margin_rel):
             if a_ != b_:
                 coef[:, b_, a_] += dc[e]
     return coef, float(lam.min()), max_iter  # pragma: no cover (loop always returns)
+
+
+def hamiltonian_crossings_hz(a, b, c, d, *, shift: float = 0.0, rel_tol: float = 1e-7) -> np.ndarray:
+    """Frequencies [Hz] where an eigenvalue of ``Re Y(j omega) + shift I`` crosses zero, exactly.
+
+    For a stable ``Y(s) = C (sI - A)^-1 B + D`` with ``R = D + D^T + 2 shift I`` positive definite,
+    ``det(Y(j w) + Y(j w)^H + 2 shift I) = 0`` exactly when ``j w`` is an eigenvalue of the
+    Hamiltonian matrix (S. Grivet-Talocia, "Passivity enforcement via perturbation of Hamiltonian
+    matrices", *IEEE Trans. Circuits Syst. I* 51 (2004) 1755-1769, eq. 9)::
+
+        M = [[A - B R^-1 C,   B R^-1 B^T], [-C^T R^-1 C,   -A^T + C^T R^-1 B^T]].
+
+    So no crossing, with ``R > 0`` (the value at infinity), proves ``Re Y(j w) > -shift I`` at every
+    frequency -- the certificate the dense grid of :func:`passivity_grid_hz` cannot give. A small
+    ``shift`` > 0 makes the test usable when the feed-through ``D`` is singular.
+
+    Parameters
+    ----------
+    a, b, c, d : array_like
+        Real state-space matrices of the mobility [m/(N s)].
+    shift : float
+        ``shift`` >= 0 [m/(N s)].
+    rel_tol : float
+        An eigenvalue counts as imaginary when ``|Re| <= rel_tol * max(|lambda|, 1)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Crossing frequencies >= 0 [Hz], ascending (empty: no crossing).
+
+    Raises
+    ------
+    InputError
+        If ``R`` is not positive definite (choose a larger ``shift``).
+    """
+    from loopsqueal.validation import InputError
+
+    a, b, c, d = (np.asarray(m, float) for m in (a, b, c, d))
+    m = d.shape[0]
+    r = d + d.T + 2.0 * float(shift) * np.eye(m)
+    lam_r = np.linalg.eigvalsh(r)
+    if lam_r.min() <= 1e-12 * max(abs(lam_r.max()), 1e-300):
+        raise InputError(
+            f"shift = {shift!r}: D + D^T + 2 shift I has eigenvalue {lam_r.min():.3g} (not positive "
+            "definite); expected a larger shift"
+        )
+    r_inv = np.linalg.inv(r)
+    ham = np.block(
+        [
+            [a - b @ r_inv @ c, b @ r_inv @ b.T],
+            [-c.T @ r_inv @ c, -a.T + c.T @ r_inv @ b.T],
+        ]
+    )
+    lam = np.linalg.eigvals(ham)
+    scale = np.maximum(np.abs(lam), 1.0)
+    imag = lam[(np.abs(lam.real) <= rel_tol * scale) & (lam.imag >= 0.0)]
+    return np.sort(imag.imag / (2.0 * np.pi))

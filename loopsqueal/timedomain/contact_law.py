@@ -203,6 +203,15 @@ class NonlinearContactLaw:
         """Number of contacts."""
         return len(self.specs)
 
+    def output_scale(self) -> np.ndarray:
+        """Scale of each output ``[v^s_1, v^s_2, v^s_6, delta]`` per contact (n_c, 4): the rolling speed
+        V0 [m/s] (and V0 per metre for the spin [rad/s]) and the static approach delta0 [m] -- the
+        units of the integrator's tolerance."""
+        scale = np.empty((self.n_contacts, 4))
+        scale[:, :3] = self.v0
+        scale[:, 3] = self.delta0
+        return scale
+
     def surface_report(self) -> list:
         """Per contact: the FASTSIM surface's accuracy report and fallback count, or None (direct)."""
         return [

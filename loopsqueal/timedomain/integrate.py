@@ -11,18 +11,20 @@ and discretised exactly with ``scipy.linalg.expm`` (the first-order-hold formula
 & Workman, *Digital Control of Dynamic Systems*, 3rd ed., sec. 6.3.2; the same as python-control's
 ``c2d(..., "foh")``): ``x+ = Phi x + Gamma0 r + Gamma1 r+``. So a linear law (a prescribed
 linearisation) is integrated *exactly* -- the simulation reproduces the closed-loop poles to rounding
-error whatever the step -- and in the nonlinear regime only the remainder is stepped. The remainder at
-the end of the step is linearised about the start, ``r+ = r + (J(y) - J0)(y+ - y)`` (one Newton step,
-a linearly implicit / Rosenbrock-type update), which keeps the very stiff adhesion branch of the creep
-law stable (during stick ``dF/dv^s`` is of the order of the creep coefficients, ``G c^2 C_ij / V0``).
-The unknown is only the output ``y+`` (4 per contact), so each step solves a 4 n_c system. An optional
-shift ``alpha`` of the hold towards the end of the step (``Gamma0 - alpha Gamma``, ``Gamma1 + alpha
-Gamma``) damps the period-two ringing a trapezoidal-like hold can leave on a stiff branch; it acts on
-the remainder only, but it is not energy-consistent (with loss of contact it spoils the energy
-balance by ~15 % in ``tests/timedomain/test_integrate.py``), so the default is 0.
+error whatever the step -- and in the nonlinear regime only the remainder is stepped.
 
-When a contact opens or closes within a step (loss of contact, the kink of Hertz's law) the end state
-is instead found by Newton iterations on the implicit equation, so the jump is not linearised across.
+The end-of-step output solves the implicit equation ``y+ = C_cl (Phi x + Gamma0 r) + G1 r(y+)``
+(``G1 = C_cl Gamma1 + D_cl``). It is first predicted with the remainder linearised about the start,
+``r(y+) ~ r + (J(y) - J0)(y+ - y)`` (a linearly implicit, Rosenbrock-type solve of 4 n_c unknowns,
+which keeps the very stiff adhesion branch of the creep law stable: during stick ``dF/dv^s`` is of
+the order of the creep coefficients, ``G c^2 C_ij / V0``). The exact forces at the prediction --
+which the next step needs anyway -- then give the residual of the implicit equation; where the
+linearisation missed (a stick-slip transition, a contact opening or closing: the kinks of the force
+law) Newton iterations with the fresh Jacobian bring it within tolerance. The state is advanced with
+the exact end forces, so state and forces stay consistent (a prediction-only update lets single
+steps overshoot into spikes of the sliding velocity). An optional shift ``alpha`` of the hold towards
+the end of the step (``Gamma0 - alpha Gamma``, ``Gamma1 + alpha Gamma``) adds numerical damping on a
+stiff branch; it acts on the remainder only but is not energy-consistent, so the default is 0.
 
 The step is tied to the highest frequency kept, ``dt = 1 / (points_per_period * f_max)``.
 """
@@ -98,6 +100,8 @@ class RawHistory:
     forces : (n_rec, n_c, 4) -- dynamic ``[f_1, f_2, f_6, f_3]`` on the rail [N, N, N m, N]
     normal_load_n : (n_rec, n_c) -- total normal loads [N]
     states : (n_rec, n_x) -- full states (wheel ``q, p``, rail, ``delta``)
+    newton : dict -- ``steps``, ``newton_steps`` (steps that needed Newton corrections) and
+        ``unconverged_steps`` (those still above the tolerance after ``max_newton`` iterations)
     """
 
     time_s: np.ndarray
@@ -105,16 +109,29 @@ class RawHistory:
     forces: np.ndarray
     normal_load_n: np.ndarray
     states: np.ndarray
+    newton: dict | None = None
 
 
 def integrate_loop(
-    disc: DiscreteLoop, law, x0, n_steps: int, *, record_every: int = 1, jacobian_every: int = 1
+    disc: DiscreteLoop,
+    law,
+    x0,
+    n_steps: int,
+    *,
+    record_every: int = 1,
+    jacobian_every: int = 1,
+    newton_tol: float = 1e-7,
+    max_newton: int = 8,
 ) -> RawHistory:
     """Integrate ``n_steps`` steps from state ``x0`` with the contact ``law`` (see module docstring).
 
     ``jacobian_every`` > 1 refreshes the law's Jacobian only every so many steps (a W-method: the
     linearly implicit update stays consistent with an approximate Jacobian; only the forces are
-    exact at every step).
+    exact at every step). ``newton_tol`` is the tolerance on the implicit end-of-step equation,
+    relative to the law's :meth:`output_scale` (the rolling speed, the static approach); a step whose
+    linearly implicit prediction misses it is corrected by up to ``max_newton`` Newton iterations.
+    The steps that needed them, and those that did not converge, are counted in
+    :attr:`RawHistory.newton`.
 
     Raises
     ------
@@ -125,6 +142,11 @@ def integrate_loop(
         raise InputError(f"n_steps = {n_steps!r}: expected an integer >= 1")
     if not isinstance(record_every, int | np.integer) or record_every < 1:
         raise InputError(f"record_every = {record_every!r}: expected an integer >= 1")
+    if not isinstance(jacobian_every, int | np.integer) or jacobian_every < 1:
+        raise InputError(f"jacobian_every = {jacobian_every!r}: expected an integer >= 1")
+    if not isinstance(max_newton, int | np.integer) or max_newton < 0:
+        raise InputError(f"max_newton = {max_newton!r}: expected an integer >= 0")
+    require_positive("newton_tol", newton_tol)
     n_c = law.n_contacts
     m = 4 * n_c
     x = np.array(x0, dtype=float)
@@ -133,9 +155,7 @@ def integrate_loop(
     g1 = disc.c_cl @ disc.gamma1 + disc.d_cl
     eye = np.eye(m)
     linear = bool(getattr(law, "is_linear", False))
-
-    if not isinstance(jacobian_every, int | np.integer) or jacobian_every < 1:
-        raise InputError(f"jacobian_every = {jacobian_every!r}: expected an integer >= 1")
+    tol = newton_tol * (np.ones(m) if linear else np.asarray(law.output_scale(), float).reshape(m))
 
     def remainder(y, jr_old=None):
         if jr_old is None:
@@ -159,7 +179,7 @@ def integrate_loop(
     y_rec = np.empty((n_rec, m))
     u_rec = np.empty((n_rec, m))
     x_rec = np.empty((n_rec, x.size))
-    k_rec = 0
+    newton_steps = unconverged = 0
 
     def record(k):
         t_rec[k] = step * disc.dt_s
@@ -174,26 +194,27 @@ def integrate_loop(
             y = disc.c_cl @ x
             u = disc.j0 @ y
         else:
+            # implicit end-of-step equation z = rhs + g1 r(z): one linearly implicit (Rosenbrock) solve
+            # with the Jacobian at the start, then the exact forces at z -- which the next step needs
+            # anyway -- and Newton corrections only if the linearisation missed (stick-slip
+            # transitions, contact opening or closing)
             rhs = c_phi @ x + c_g0 @ r
             z = np.linalg.solve(eye - g1 @ jr, rhs + g1 @ (r - jr @ y))
-            r_end = r + jr @ (z - y)
-            fresh = None
-            if np.any(
-                (law.normal_load(z.reshape(n_c, 4)) > 0.0) != (law.normal_load(y.reshape(n_c, 4)) > 0.0)
-            ):
-                # a contact closes or opens within the step: Newton iterations on the implicit end
-                # state instead of one linearisation across the kink of the force law
-                for _ in range(4):
+            refresh = step % jacobian_every == 0
+            r_z, jr_z, u_z = remainder(z, None if refresh else jr)
+            res = z - rhs - g1 @ r_z
+            if np.any(np.abs(res) > tol):
+                newton_steps += 1
+                for _ in range(max_newton):
+                    z = z - np.linalg.solve(eye - g1 @ jr_z, res)
                     r_z, jr_z, u_z = remainder(z)
-                    z = z - np.linalg.solve(eye - g1 @ jr_z, z - rhs - g1 @ r_z)
-                fresh = remainder(z)
-                r_end = fresh[0]
-            x = disc.phi @ x + disc.gamma0 @ r + disc.gamma1 @ r_end
-            y = z
-            if fresh is not None:
-                r, jr, u = fresh
-            else:
-                r, jr, u = remainder(y, None if step % jacobian_every == 0 else jr)
+                    res = z - rhs - g1 @ r_z
+                    if not np.any(np.abs(res) > tol):
+                        break
+                else:
+                    unconverged += 1
+            x = disc.phi @ x + disc.gamma0 @ r + disc.gamma1 @ r_z
+            y, r, jr, u = z, r_z, jr_z, u_z
         if step % record_every == 0:
             if not np.all(np.isfinite(x)):
                 raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
@@ -202,4 +223,5 @@ def integrate_loop(
     y_out = y_rec[:k_rec].reshape(k_rec, n_c, 4)
     u_out = u_rec[:k_rec].reshape(k_rec, n_c, 4)
     load = np.array([law.normal_load(yk) for yk in y_out])
-    return RawHistory(t_rec[:k_rec], y_out, u_out, load, x_rec[:k_rec])
+    newton = {"steps": int(n_steps), "newton_steps": int(newton_steps), "unconverged_steps": int(unconverged)}
+    return RawHistory(t_rec[:k_rec], y_out, u_out, load, x_rec[:k_rec], newton)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loopsqueal.validation import InputError
+from loopsqueal.validation import InputError, require_positive
 
 __all__ = [
     "PoleFit",
@@ -60,7 +60,14 @@ class PoleFit:
 
 
 def fit_poles(
-    time_s, signals, *, order: int | None = None, max_samples: int = 900, rel_tol=1e-7, weights=None
+    time_s,
+    signals,
+    *,
+    order: int | None = None,
+    max_samples: int = 1500,
+    rel_tol=1e-7,
+    weights=None,
+    f_max_hz: float | None = None,
 ) -> PoleFit:
     """Matrix-pencil fit of ``signals`` (n_t, n_ch) sampled at uniform ``time_s`` (n_t,).
 
@@ -76,6 +83,10 @@ def fit_poles(
     max_samples : int
         The window is decimated (every k-th sample, an exact operation on exponentials as long as
         the highest frequency stays below the new Nyquist frequency) to at most this many samples.
+    f_max_hz : float, optional
+        Highest frequency in the signals [Hz]: the decimation keeps the new Nyquist frequency at
+        1.25 x it (no aliasing of the squeal tone); when the window then holds more than
+        ``max_samples`` samples only its last ``max_samples`` are fitted (the most grown part).
     """
     t = np.asarray(time_s, float)
     x = np.asarray(signals, float)
@@ -92,8 +103,10 @@ def fit_poles(
             raise InputError(f"weights = {weights!r}: expected {x.shape[1]} finite values >= 0, not all 0")
         x = (x * w)[:, w > 0]
     step = max(1, int(np.ceil(t.size / max_samples)))
-    xs = x[::step]
-    ts = t[::step]
+    if f_max_hz is not None:
+        step = max(1, min(step, int(np.floor(1.0 / (2.5 * require_positive("f_max_hz", f_max_hz) * dt)))))
+    xs = x[::-1][::step][::-1][-max_samples:]  # decimate from the end: the last sample is kept
+    ts = t[::-1][::step][::-1][-max_samples:]
     n = xs.shape[0]
     ell = n // 3
     rows = [np.lib.stride_tricks.sliding_window_view(xs[:, k], ell + 1) for k in range(xs.shape[1])]

@@ -250,7 +250,13 @@ def simulate(
     order = min(2 * plant.n_modes + 6, 24)
     fit_ch = vs.reshape(vs.shape[0], -1)[win]
     groups = np.tile([0, 0, 1], n_c)  # translational [m/s] and spin [rad/s] sliding velocities
-    growth = fit_poles(raw.time_s[win], fit_ch, order=order, weights=fit_weights(fit_ch, groups))
+    growth = fit_poles(
+        raw.time_s[win],
+        fit_ch,
+        order=order,
+        weights=fit_weights(fit_ch, groups),
+        f_max_hz=setup.f_max_hz,
+    )
     lam = np.linalg.eigvals(disc.a_cl)
     lam = lam[np.abs(lam) > 1e-6 * np.abs(lam).max()]
     model_pole = dominant_pole(lam)
@@ -321,6 +327,7 @@ def simulate(
             "seed": int(seed),
             "min_sliding_ratio": min_ratio,
             "f_max_hz": float(setup.f_max_hz),
+            "newton": raw.newton,
             **({"friction_surface": law.surface_report()} if hasattr(law, "surface_report") else {}),
         },
     )

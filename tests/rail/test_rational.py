@@ -98,3 +98,27 @@ def test_bad_input_is_refused_by_name(kwargs, needle):
     args.update(kwargs)
     with pytest.raises(InputError, match=needle):
         fit_rational_mobility(args.pop("freq_hz"), args.pop("mobility"), **args)
+
+
+@pytest.mark.parametrize("contacts", [ONE, TWO], ids=["one-contact", "two-contacts"])
+def test_hamiltonian_certificate_of_the_track_fits(contacts):
+    fit = fit_track_contact_mobility(load_track("uic60-ballasted"), *contacts, BAND)
+    cert = fit.passivity_certificate()
+    # Re Y > -1e-9 max|Y| at EVERY frequency (no crossing of the shifted Hermitian part): the exact
+    # counterpart of the dense grid above
+    assert cert["certified"], cert["crossings_hz"]
+
+
+def test_hamiltonian_crossings_are_where_the_hermitian_eigenvalue_crosses_the_level():
+    """Reference: a brute-force 30 000-point sweep of the smallest Hermitian eigenvalue."""
+    from loopsqueal.rail.rational_passivity import hamiltonian_crossings_hz
+
+    fit = fit_track_contact_mobility(load_track("uic60-ballasted"), *ONE, BAND)
+    f = np.geomspace(1.0, 1e5, 30_000)
+    lam = fit.hermitian_eigenvalues(f)[:, 0]
+    level = 0.5 * (lam.min() + lam.max())  # a level the eigenvalue must cross: Re Y > level fails
+    found = hamiltonian_crossings_hz(*fit.state_matrices(), shift=-level)
+    sweep = f[np.flatnonzero(np.diff(np.sign(lam - level)) != 0)]
+    assert found.size == sweep.size > 0
+    # the sweep brackets each crossing within one grid step (ratio 1.0004)
+    np.testing.assert_allclose(found, sweep, rtol=1e-3)

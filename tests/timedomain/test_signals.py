@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from loopsqueal.timedomain import a_weighting_db, fit_poles, limit_cycle, sound_pressure_level
+from loopsqueal.timedomain import a_weighting_db, fit_poles, fit_weights, limit_cycle, sound_pressure_level
 from loopsqueal.timedomain.radiation import C_AIR, P_REF, RHO_AIR
+from loopsqueal.validation import InputError
 
 
 @pytest.mark.parametrize("sigma", [-20.0, 0.0, 35.0])
@@ -18,6 +19,33 @@ def test_matrix_pencil_recovers_damped_sinusoids(sigma):
     # noise-free exponentials: exact to rounding
     assert fit.dominant == pytest.approx(s1, rel=1e-8)
     assert np.min(np.abs(fit.poles - s2)) < 1e-6 * abs(s2)
+
+
+def test_long_windows_are_decimated_without_aliasing_the_tone():
+    """A slowly growing 3484 Hz tone over 0.25 s (the Sprinter squeal): plain decimation to 1500
+    samples would put the Nyquist frequency at 3 kHz and alias the tone; f_max_hz keeps it."""
+    t = np.arange(25_000) * 1e-5
+    s1 = 12.0 + 2j * np.pi * 3484.0
+    x = np.real(np.exp(s1 * t))[:, None]
+    fit = fit_poles(t, x, order=2, f_max_hz=4000.0)
+    assert fit.dominant == pytest.approx(s1, rel=1e-8)  # noise-free: exact to rounding
+    aliased = fit_poles(t, x, order=2)
+    assert abs(aliased.dominant.imag - s1.imag) > 0.1 * s1.imag  # what the option prevents
+
+
+def test_fit_weights_drop_a_channel_of_numerical_noise():
+    """Equal weights amplify a channel that holds only noise; per-unit weights drop it."""
+    rng = np.random.default_rng(0)
+    t = np.arange(3000) * 2e-5
+    s1 = 40.0 + 2j * np.pi * 1327.0
+    x = np.column_stack(
+        [np.real(1e-3 * np.exp(s1 * t)), 1e-12 * rng.normal(size=t.size), np.imag(np.exp(s1 * t))]
+    )
+    w = fit_weights(x, [0, 0, 1])
+    assert w[1] == 0.0 and w[0] > 0 and w[2] > 0
+    assert fit_poles(t, x, order=2, weights=w).dominant == pytest.approx(s1, rel=1e-6)
+    with pytest.raises(InputError, match="weights"):
+        fit_poles(t, x, weights=[0.0, 0.0, 0.0])
 
 
 def test_limit_cycle_detection():
