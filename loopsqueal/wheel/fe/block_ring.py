@@ -11,12 +11,12 @@ too stiff radially compared with its axial shear stiffness.
 :class:`BlockRingMaterial` smears the blocks by a first-order homogenisation over one block pitch
 (the pitch, 2 pi r / 24 ~ 70 mm at r ~ 0.26 m, is short against the tyre-mode wavelengths
 2 pi r / n for n <= 6). With fill fraction phi of the circumference and the block compound's
-E_b, nu_b, G_b = E_b / (2 (1 + nu_b)), rho_b:
+E_b, nu_b, G_b (see below), rho_b:
 
 * the theta faces of every block are free (gaps), so sigma_theta-theta = 0 inside the blocks: they are
   in plane stress with respect to theta, and in the (r, z) plane the blocks act in parallel,
   ``[sigma_rr, sigma_zz] = phi E_b / (1 - nu_b^2) [[1, nu_b], [nu_b, 1]] [eps_rr, eps_zz]``,
-  i.e. E_r = E_z = phi E_b, nu_rz = nu_b, and G_rz = phi G_b;
+  i.e. E_r = E_z = phi E_b, nu_rz = nu_b, and G_rz = phi G_b (or an effective value, below);
 * the blocks are bonded to the tyre and to the rim foot on their r faces, so a tangential shift of the
   tyre shears every block between its bonded faces: G_r-theta = phi G_b;
 * across a gap no stress is carried: the hoop modulus and the z-theta shear modulus of the smeared
@@ -25,6 +25,17 @@ E_b, nu_b, G_b = E_b / (2 (1 + nu_b)), rho_b:
   stiffness (the bonded r faces leave no zero-energy field), and the frequencies do not depend on it
   (tested);
 * the mass is smeared: rho = phi rho_b.
+
+The shear modulus of the blocks is the isotropic G_b = E_b / (2 (1 + nu_b)). For the r-z shear -- an
+axial shift of the tyre against the rim foot -- it can be given separately
+(``block_axial_shear_modulus_pa``, G_rz = phi times it) as an *effective* value: bonded rubber mounts
+are characterised by two stiffnesses, in compression and in shear, whose ratio depends on their geometry
+-- shape factor, and above all the inclination of the blocks. Many resilient tram wheels hold the blocks
+in a V between the wheel centre and a bolted clamping ring (the Sirio web is two bolted parts, thesis
+Fig. 3.3), so an axial shift of the tyre loads them partly in compression; a straight bonded layer, as
+meshed here, sees pure shear. An independent effective axial shear modulus is the smeared-layer stand-in
+for that geometry, which the thesis does not publish (a tangential shift still shears the blocks:
+G_r-theta keeps phi G_b).
 
 Because the volume change of the blocks goes into the gaps, the effective layer is *compressible*
 even for nu_b -> 0.5 (its (r, z) bulk stiffness is phi E_b / (2 (1 - nu_b)), not ~ E_b / (1 - 2 nu_b)),
@@ -63,6 +74,10 @@ class BlockRingMaterial:
         Density rho_b of the block compound [kg/m^3] (thesis 3.1.1: measured 1957), > 0.
     fill_fraction : float
         Fraction phi of the circumference filled by the blocks [-], in (0, 1] (thesis 3.1.1: half).
+    block_axial_shear_modulus_pa : float or None
+        Effective r-z (axial) shear modulus of the blocks [Pa], > 0; None (default) uses the
+        isotropic G_b = E_b / (2 (1 + nu_b)) (see the module notes for when an independent value is
+        meant).
     residual_fraction : float
         Hoop modulus and z-theta shear modulus of the smeared layer as a fraction of phi E_b and
         phi G_b [-], in (0, 0.01]: zero in the homogenised medium, kept only for a positive definite D.
@@ -74,6 +89,7 @@ class BlockRingMaterial:
     block_poisson_ratio: float
     block_density_kg_m3: float
     fill_fraction: float
+    block_axial_shear_modulus_pa: float | None = None
     residual_fraction: float = 1e-3
     name: str = "rubber blocks"
 
@@ -82,6 +98,8 @@ class BlockRingMaterial:
         require_in_range("block_poisson_ratio", self.block_poisson_ratio, 0.0, 0.5)
         require_positive("block_density_kg_m3", self.block_density_kg_m3)
         require_in_range("fill_fraction", self.fill_fraction, 0.0, 1.0, low_open=True)
+        if self.block_axial_shear_modulus_pa is not None:
+            require_positive("block_axial_shear_modulus_pa", self.block_axial_shear_modulus_pa)
         require_in_range("residual_fraction", self.residual_fraction, 0.0, 0.01, low_open=True)
         if not isinstance(self.name, str) or not self.name:
             raise InputError(f"name = {self.name!r}: expected a non-empty string")
@@ -92,15 +110,22 @@ class BlockRingMaterial:
         return self.fill_fraction * self.block_density_kg_m3
 
     @property
-    def block_shear_modulus_pa(self) -> float:
-        """Shear modulus of the block compound G_b = E_b / (2 (1 + nu_b)) [Pa]."""
+    def shear_modulus_pa(self) -> float:
+        """Isotropic shear modulus of the blocks G_b = E_b / (2 (1 + nu_b)) [Pa]."""
         return self.block_youngs_modulus_pa / (2.0 * (1.0 + self.block_poisson_ratio))
+
+    @property
+    def axial_shear_modulus_pa(self) -> float:
+        """r-z shear modulus of the blocks [Pa]: the effective value if given, else G_b."""
+        if self.block_axial_shear_modulus_pa is not None:
+            return float(self.block_axial_shear_modulus_pa)
+        return self.shear_modulus_pa
 
     def orthotropic(self) -> OrthotropicMaterial:
         """Return the effective cylindrically orthotropic medium (see the module notes)."""
         phi, eps = self.fill_fraction, self.residual_fraction
         e_in = phi * self.block_youngs_modulus_pa
-        g_in = phi * self.block_shear_modulus_pa
+        g_in = phi * self.shear_modulus_pa
         return OrthotropicMaterial(
             youngs_r_pa=e_in,
             youngs_z_pa=e_in,
@@ -108,7 +133,7 @@ class BlockRingMaterial:
             poisson_rz=self.block_poisson_ratio,
             poisson_rt=0.0,
             poisson_zt=0.0,
-            shear_rz_pa=g_in,
+            shear_rz_pa=phi * self.axial_shear_modulus_pa,
             shear_rt_pa=g_in,
             shear_zt_pa=eps * g_in,
             density_kg_m3=self.density_kg_m3,

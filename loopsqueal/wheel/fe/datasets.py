@@ -64,6 +64,7 @@ _BLOCK_RING_KEYS = {
     "block_poisson_ratio",
     "block_density_kg_m3",
     "fill_fraction",
+    "block_axial_shear_modulus_pa",
     "residual_fraction",
 }
 
@@ -158,7 +159,8 @@ def measured_modes(params: dict, damping_set: str | None = None, *, n_range=None
     n_range : (int, int), optional
         Keep nodal diameters in this closed range.
     for_update : bool
-        Keep only the families with ``use_in_update`` true (default true).
+        Keep only the families with ``use_in_update`` true (default true). A family's
+        ``update_weight`` (default 1) weighs its residuals in the fit.
     """
     sets = damping_sets(params)
     damping_set = sets[0] if damping_set is None else damping_set
@@ -177,7 +179,14 @@ def measured_modes(params: dict, damping_set: str | None = None, *, n_range=None
             if math.isnan(f) or (n_range is not None and not n_range[0] <= n <= n_range[1]):
                 continue
             out.append(
-                MeasuredMode(f, int(n), fam["family"], fam.get("nodal_circles"), None if math.isnan(z) else z)
+                MeasuredMode(
+                    f,
+                    int(n),
+                    fam["family"],
+                    fam.get("nodal_circles"),
+                    None if math.isnan(z) else z,
+                    float(fam.get("update_weight", 1.0)),
+                )
             )
     return out
 

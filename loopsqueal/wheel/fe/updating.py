@@ -11,7 +11,10 @@ chosen modes, ``e_tot = sum_i (f_n,i(E, nu) - f_e,i)^2`` (eqs 3.1, 3.6), on a gr
   weigh alike; ``relative=False`` gives the thesis' absolute Hz of eq. 3.6), minimised with
   ``scipy.optimize.least_squares`` (trust-region reflective, bounded);
 * a measured mode with no FE counterpart adds a residual of 1 (100 %), so the fit steers away from
-  geometries that lose a mode.
+  geometries that lose a mode;
+* each residual is multiplied by the mode's ``weight`` (weighted least squares), so that secondary
+  modes (the Sirio web modes) can hold parameters in a plausible range without competing with the
+  target modes.
 """
 
 from __future__ import annotations
@@ -56,6 +59,9 @@ class MeasuredMode:
         Nodal circles (axial modes), else None.
     damping_ratio : float or None
         Measured damping ratio [-], if known.
+    weight : float
+        Weight of the mode's residual in the fit [-], > 0 (default 1): e.g. web modes that should
+        keep the wheel centre plausible without competing with the tyre modes.
     """
 
     freq_hz: float
@@ -63,6 +69,7 @@ class MeasuredMode:
     family: str
     nodal_circles: int | None = None
     damping_ratio: float | None = None
+    weight: float = 1.0
 
     def __post_init__(self):
         require_positive("freq_hz", self.freq_hz)
@@ -75,6 +82,7 @@ class MeasuredMode:
             np.isfinite(self.damping_ratio) and self.damping_ratio >= 0
         ):
             raise InputError(f"damping_ratio = {self.damping_ratio!r}: expected a finite value >= 0 or None")
+        require_positive("weight", self.weight)
 
     @property
     def key(self) -> tuple:
@@ -256,12 +264,15 @@ def update_section(
         matched = match_modes(wheel, measured)
         res = np.array(
             [
-                MISSING_RESIDUAL
-                if r.fe_hz is None
-                else (
-                    (r.fe_hz - r.measured.freq_hz) / r.measured.freq_hz
-                    if relative
-                    else r.fe_hz - r.measured.freq_hz
+                r.measured.weight
+                * (
+                    MISSING_RESIDUAL
+                    if r.fe_hz is None
+                    else (
+                        (r.fe_hz - r.measured.freq_hz) / r.measured.freq_hz
+                        if relative
+                        else r.fe_hz - r.measured.freq_hz
+                    )
                 )
                 for r in matched
             ]

@@ -89,3 +89,19 @@ def test_frequencies_do_not_depend_on_the_regularising_residual():
             b = low.find(n, family, 0 if family == "axial" else None)
             assert a is not None and b is not None
             assert b.freq_hz == pytest.approx(a.freq_hz, rel=1e-4)
+
+
+def test_effective_axial_shear_modulus_sets_only_the_r_z_shear():
+    # the V-held blocks' stand-in: an independent G for an axial shift of the tyre (G_rz); the
+    # tangential shear of the blocks (G_r-theta) and the (r, z) compression keep the isotropic values
+    base = BLOCKS.constitutive_matrix()
+    stiff = replace(BLOCKS, block_axial_shear_modulus_pa=3 * E_B).constitutive_matrix()
+    assert stiff[3, 3] == pytest.approx(PHI * 3 * E_B, rel=1e-12)
+    mask = np.ones((6, 6), dtype=bool)
+    mask[3, 3] = False
+    np.testing.assert_allclose(stiff[mask], base[mask], rtol=1e-12, atol=1e-9 * E_B)
+
+
+def test_non_positive_axial_shear_modulus_is_refused():
+    with pytest.raises(InputError, match="block_axial_shear_modulus_pa"):
+        replace(BLOCKS, block_axial_shear_modulus_pa=0.0)

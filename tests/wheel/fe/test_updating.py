@@ -108,3 +108,32 @@ def test_unknown_method_is_refused():
             {"rim_thickness_m": (0.03, 0.06)},
             method="bfgs",
         )
+
+
+def test_weights_pull_the_fit_towards_the_heavy_mode():
+    # two radial modes that no rim thickness can both meet (mode B's target is 5 % off the truth).
+    # Closed form for near-linear residuals r_i = s_i (x - x_i): the weighted least-squares optimum
+    # has |e_A| / |e_B| = s_B / (w^2 s_A), so the unweighted fit (w = 1) gives s_B / s_A and w = 10
+    # must divide that ratio by 100
+    truth = MonoblocSection(**COARSE, rim_thickness_m=0.052)
+    wheel = solve_wheel(truth, 3, 4000.0)
+    f_a, f_b = wheel.find(2, "radial", None).freq_hz, wheel.find(3, "radial", None).freq_hz
+    ratios = {}
+    for w in (1.0, 10.0):
+        measured = [MeasuredMode(f_a, 2, "radial", weight=w), MeasuredMode(1.05 * f_b, 3, "radial")]
+        res = update_section(
+            MonoblocSection(**COARSE, rim_thickness_m=0.048),
+            measured,
+            {"rim_thickness_m": (0.035, 0.065)},
+            f_max_hz=4000.0,
+        )
+        e_a, e_b = (abs(r.error) for r in res.residuals)
+        ratios[w] = e_a / e_b
+    # measured 0.823 -> 0.0083 (1.01 x the closed form); 10 % covers the residuals' curvature
+    assert ratios[10.0] == pytest.approx(ratios[1.0] / 100.0, rel=0.10)
+
+
+@pytest.mark.parametrize("weight", [0.0, -1.0, float("inf")])
+def test_bad_weight_is_refused(weight):
+    with pytest.raises(InputError, match="weight"):
+        MeasuredMode(500.0, 2, "axial", weight=weight)
