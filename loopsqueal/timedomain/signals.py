@@ -6,9 +6,9 @@
   sinusoids that make up a window of the signals. The growth rate and frequency of the linear regime
   are those of the component with the largest amplitude at the end of the window. Channels are
   weighted by :func:`fit_weights` (a common scale per physical unit, negligible channels dropped).
-* :func:`limit_cycle` -- peak amplitudes per period of the dominant channel; a limit cycle is declared
-  when the last ``n_periods`` peaks vary by less than ``tolerance`` (relative) and have grown well
-  beyond the initial disturbance.
+* :func:`limit_cycle` -- the amplitude of every whole period of the tone; a limit cycle is declared
+  when the last ``n_periods`` amplitudes vary by less than ``tolerance`` (relative) and have grown
+  well beyond the initial disturbance.
 * :func:`amplitude_spectrum` -- one-sided amplitude spectrum with a Hann window (amplitude-corrected).
 """
 
@@ -168,42 +168,54 @@ class LimitCycle:
     detected : bool
     amplitude : float
         Mean half peak-to-peak of the last periods [signal units].
-    peak_times_s, peak_values : numpy.ndarray
-        Positive peaks of the (mean-removed) channel.
+    period_s : float
+        Period the record was cut into [s].
+    period_amplitudes : numpy.ndarray
+        Half peak-to-peak of every whole period, oldest first [signal units].
     variation : float
-        Relative spread (max - min) / mean of the last peaks.
+        Relative spread (max - min) / mean of the last periods' amplitudes.
     """
 
     detected: bool
     amplitude: float
-    peak_times_s: np.ndarray
-    peak_values: np.ndarray
+    period_s: float
+    period_amplitudes: np.ndarray
     variation: float
 
 
-def limit_cycle(time_s, signal, *, n_periods: int = 20, tolerance: float = 0.02, growth: float = 10.0):
-    """Detect a limit cycle in ``signal``: steady peaks over the last ``n_periods`` periods.
+def limit_cycle(
+    time_s, signal, *, freq_hz: float | None = None, n_periods: int = 20, tolerance: float = 0.02, growth=10.0
+):
+    """Detect a limit cycle in ``signal``: a steady amplitude over the last ``n_periods`` periods.
 
-    A limit cycle needs (i) the relative spread of the last ``n_periods`` peak-to-peak amplitudes below
-    ``tolerance`` and (ii) that amplitude ``growth`` times the one of the first periods.
+    The record is cut into whole periods of the tone (``freq_hz``; default the peak of the amplitude
+    spectrum of its second half) and each period's half peak-to-peak taken: over a whole period the
+    extremes of a periodic signal do not depend on where the period starts, and the ripples of a
+    stick-slip waveform (several local extremes per period) do not count as peaks. A limit cycle
+    needs (i) the relative spread of the last ``n_periods`` amplitudes below ``tolerance`` and (ii)
+    that amplitude ``growth`` times the one of the first period.
     """
     t = np.asarray(time_s, float)
     x = np.asarray(signal, float)
     n = x.size
-    if n < 10:
-        raise InputError("signal: expected at least 10 samples")
-    mx = (x[1:-1] >= x[:-2]) & (x[1:-1] > x[2:])
-    mn = (x[1:-1] <= x[:-2]) & (x[1:-1] < x[2:])
-    imax, imin = np.flatnonzero(mx) + 1, np.flatnonzero(mn) + 1
-    if imax.size < n_periods + 2 or imin.size < n_periods + 2:
-        return LimitCycle(False, float(0.5 * (x.max() - x.min())), t[imax], x[imax], np.inf)
-    k = min(imax.size, imin.size)
-    p2p = 0.5 * (x[imax[:k]] - x[imin[:k]])
-    last = p2p[-n_periods:]
+    if n < 10 or t.shape != x.shape:
+        raise InputError(f"signal has shape {x.shape}, time {t.shape}: expected at least 10 samples each")
+    if freq_hz is None:
+        half = slice(n // 2, None)
+        freq_hz = peak_frequency(*amplitude_spectrum(t[half], x[half]))
+    f = require_positive("freq_hz", freq_hz)
+    per = 1.0 / (f * (t[1] - t[0]))  # samples per period (not an integer)
+    width = int(np.ceil(per)) + 1  # a window a little longer than the period holds both extremes
+    k = int((n - width) // per)
+    if per < 2.0 or k < n_periods + 1:
+        return LimitCycle(False, float(0.5 * np.ptp(x)), 1.0 / f, np.array([]), np.inf)
+    starts = np.rint(n - width - per * np.arange(k)[::-1]).astype(int)  # whole periods, oldest first
+    cut = x[starts[:, None] + np.arange(width)[None, :]]
+    amps = 0.5 * np.ptp(cut, axis=1)
+    last = amps[-n_periods:]
     variation = float((last.max() - last.min()) / max(last.mean(), 1e-300))
-    first = np.abs(p2p[:3]).mean()
-    ok = variation < tolerance and last.mean() > growth * first
-    return LimitCycle(bool(ok), float(last.mean()), t[imax], x[imax], variation)
+    ok = variation < tolerance and last.mean() > growth * amps[0]
+    return LimitCycle(bool(ok), float(last.mean()), 1.0 / f, amps, variation)
 
 
 def amplitude_spectrum(time_s, signal):

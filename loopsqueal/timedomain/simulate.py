@@ -196,6 +196,7 @@ def simulate(
     stability_poles: bool = True,
     jacobian_every: int = 1,
     hold_shift: float = 0.0,
+    newton_tol: float = 1e-5,
 ) -> SimulationResult:
     """Integrate ``setup`` for ``duration_s`` [s] and analyse the histories.
 
@@ -216,6 +217,9 @@ def simulate(
     hold_shift : float
         Shift of the remainder's first-order hold towards the step end (:mod:`.integrate`); 0 keeps
         the energy balance exact to the hold's accuracy, > 0 adds numerical damping on stiff branches.
+    newton_tol : float
+        Tolerance of the implicit end-of-step equation, relative to the rolling speed and the static
+        approach (:func:`~.integrate.integrate_loop`).
     """
     duration = require_positive("duration_s", duration_s)
     amp = require_positive("disturbance_m_s", disturbance_m_s)
@@ -237,7 +241,15 @@ def simulate(
     p0 = rng.normal(size=plant.n_modes)
     v = plant.wheel_shapes @ p0
     x0[plant.n_modes : 2 * plant.n_modes] = p0 * amp / max(np.sqrt(np.mean(v**2)), 1e-300)
-    raw = integrate_loop(disc, law, x0, n_steps, record_every=record_every, jacobian_every=jacobian_every)
+    raw = integrate_loop(
+        disc,
+        law,
+        x0,
+        n_steps,
+        record_every=record_every,
+        jacobian_every=jacobian_every,
+        newton_tol=newton_tol,
+    )
     vs = raw.outputs[:, :, :3]
     u_flat = raw.forces.reshape(raw.time_s.size, -1)
     wheel_v = plant.wheel_velocity(raw.states)
@@ -265,14 +277,15 @@ def simulate(
         from loopsqueal.stability.poles import closed_loop_poles_response
 
         predicted = dominant_pole(closed_loop_poles_response(loop).poles)
-    # dominant channel: the largest sliding-velocity amplitude over the second half
+    # dominant channel: the largest translational sliding-velocity amplitude over the second half (the
+    # spin sliding velocity, in rad/s, is not comparable with them)
     half = slice(raw.time_s.size // 2, None)
-    amp_ch = np.ptp(vs[half], axis=0)  # (n_c, 3)
+    amp_ch = np.ptp(vs[half][:, :, :2], axis=0)  # (n_c, 2)
     c_dom, d_dom = np.unravel_index(int(np.argmax(amp_ch)), amp_ch.shape)
     channel = vs[:, c_dom, d_dom]
-    cycle = limit_cycle(raw.time_s, channel)
     f_spec, a_spec = amplitude_spectrum(raw.time_s[half], channel[half])
     f_dom = peak_frequency(f_spec, a_spec)
+    cycle = limit_cycle(raw.time_s, channel, freq_hz=f_dom)
     steady = (law.gamma0 * loop.v0_m_s) if hasattr(law, "gamma0") else np.zeros((n_c, 3))
     total = steady[c_dom, d_dom] + channel[half]
     # stick-slip: the total sliding velocity reaches zero -- crosses it, or comes within 5 % of the steady

@@ -48,6 +48,23 @@ def test_fit_weights_drop_a_channel_of_numerical_noise():
         fit_poles(t, x, weights=[0.0, 0.0, 0.0])
 
 
+def test_limit_cycle_of_a_stick_slip_waveform_with_ripples():
+    """Stick-slip: flat stick phases with ripples (several local extremes per period), a tone at a
+    frequency whose period is not a whole number of samples. Reference: the waveform's own half
+    peak-to-peak, known in closed form."""
+    t = np.arange(40_000) * 5.75e-6
+    w = 2 * np.pi * 2652.5
+    envelope = np.minimum(1e-3 * np.exp(900.0 * t), 1.0)
+    wave = np.minimum(np.sin(w * t), 0.6) + 0.02 * np.sin(7 * w * t) * (np.sin(w * t) > 0.6)
+    x = envelope * wave
+    lc = limit_cycle(t, x)
+    # closed form: max 0.6 + ripple (at most 0.02), min -1 - ripple-free: half p2p 0.8..0.81; sampling
+    # at 65 points per period misses a peak by at most 1 - cos(pi / 65) = 0.1 %
+    assert lc.detected
+    assert 0.8 * 0.999 < lc.amplitude < 0.81
+    assert lc.period_s == pytest.approx(1 / 2652.5, rel=1e-3)
+
+
 def test_limit_cycle_detection():
     t = np.arange(20000) * 2e-5
     grow = 1e-3 * np.exp(60.0 * t)
