@@ -7,6 +7,7 @@ import pytest
 
 from loopsqueal.validation import InputError
 from loopsqueal.wheel import load_modes
+from loopsqueal.wheel.fe.block_ring import BlockRingMaterial
 from loopsqueal.wheel.fe.datasets import (
     build_dataset,
     damping_function,
@@ -66,8 +67,14 @@ def test_sirio_family_defaults_and_update_selection():
     assert zeta(FEMode(3700.0, 3, None, "other", 5)) == 0.05
     assert zeta(FEMode(1353.0, 2, None, "web", 1)) == 0.0419  # Table 3.1, web mode 1353 Hz
     fit = measured_modes(params, n_range=(2, 6), for_update=True)
-    # the ten tyre modes of issue 4 (Figs 2.6-2.15): 535 ... 5112 Hz
-    assert sorted(m.freq_hz for m in fit) == [535, 734, 1273, 1423, 2230, 2479, 3367, 3736, 4662, 5112]
+    # the ten tyre modes of issue 4 (Figs 2.6-2.15): 535 ... 5112 Hz, at full weight
+    tyre = [m for m in fit if m.family in ("axial", "radial")]
+    assert sorted(m.freq_hz for m in tyre) == [535, 734, 1273, 1423, 2230, 2479, 3367, 3736, 4662, 5112]
+    assert all(m.weight == 1.0 for m in tyre)
+    # the web modes of Figs 2.16-2.21 hold the invented wheel centre, at a lower weight
+    web = [m for m in fit if m.family == "web"]
+    assert sorted(m.freq_hz for m in web) == [1353, 1951, 2765, 3678]
+    assert all(m.weight == 0.3 for m in web)
 
 
 def _small_dataset(tmp_path):
@@ -126,3 +133,18 @@ def test_build_with_update_uses_the_parameter_file_bounds(tmp_path):
     }
     assert res.update.evaluations <= 6  # the budget of 4 (+ the final solve and simplex bookkeeping)
     assert all(r.measured.nodal_diameters <= 3 for r in res.update.residuals)
+
+
+def test_sirio_rubber_is_the_smeared_block_ring_of_thesis_3_1_1():
+    rubber = section_from_parameters(load_parameters("sirio"), element_size_m=0.03).rubber
+    assert isinstance(rubber, BlockRingMaterial)
+    assert rubber.block_density_kg_m3 == 1957.0  # measured, section 3.1.1
+    assert rubber.density_kg_m3 == pytest.approx(1000.0, abs=0.5)  # the thesis' equivalent density
+
+
+def test_mixed_rubber_keys_are_refused(tmp_path):
+    text = (dataset_dir() / "sirio.toml").read_text()
+    path = tmp_path / "mixed.toml"
+    path.write_text(text.replace("[rubber]\n", "[rubber]\nyoungs_modulus_pa = 36e6\n"))
+    with pytest.raises(InputError, match="youngs_modulus_pa"):
+        section_from_parameters(load_parameters(path))
