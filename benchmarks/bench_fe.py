@@ -1,13 +1,15 @@
 """Figures of the wheel FE (issue 4): timing, mesh convergence, measured comparison, Appendix A.
 
-Run: ``.venv/bin/python benchmarks/bench_fe.py [--quick]``. Prints
+Run: ``.venv/bin/python benchmarks/bench_fe.py [--quick] [--with-update]``. Prints
 
 1. build time of each shipped dataset and the solve time per harmonic;
 2. mesh convergence of the class15x frequencies of thesis Table 2.3 (n = 2, 4, 6, 8);
 3. class15x against Table 2.3, n = 2...8, laid out like thesis Table 3.3, and sirio against the tyre
-   modes of Figs 2.6-2.15 / Table 3.1;
+   modes of Figs 2.6-2.15 / Table 3.1 and the web modes of Figs 2.16-2.21, with the mesh convergence
+   of those sirio modes;
 4. thesis Appendix A's claim: the mobility at a tread point 50 mm from the nominal one from the FE
-   shapes there, against the rigid transformation T(l) of the nominal shapes, below 5 kHz.
+   shapes there, against the rigid transformation T(l) of the nominal shapes, below 5 kHz;
+5. with ``--with-update``, the time of the sirio rebuild with the model updating.
 """
 
 from __future__ import annotations
@@ -84,21 +86,54 @@ def comparison():
         + " ".join(f"{100 * np.mean(v):7.1f}%" for v in means.values())
         + "   (thesis FE: 5.9 %, 1.4 %, 3.0 %)"
     )
-    print("3b. sirio against the measured tyre modes")
+    print("3b. sirio against the measured tyre modes (Figs 2.6-2.14), then the web modes (Figs 2.16-2.21)")
     params = load_parameters("sirio")
     wheel = solve_wheel(section_from_parameters(params), 6, 7000.0)
     res = match_modes(wheel, measured_modes(params, n_range=(2, 6), for_update=True))
-    errs = []
-    for r in sorted(res, key=lambda r: r.measured.freq_hz):
-        e = "-" if r.error is None else f"{100 * r.error:+.1f}%"
-        fe = "-" if r.fe_hz is None else f"{r.fe_hz:.0f}"
+    for group in (("axial", "radial"), ("web",)):
+        errs = []
+        for r in sorted(res, key=lambda r: r.measured.freq_hz):
+            if r.measured.family not in group:
+                continue
+            e = "-" if r.error is None else f"{100 * r.error:+.1f}%"
+            fe = "-" if r.fe_hz is None else f"{r.fe_hz:.0f}"
+            print(
+                f"   n={r.measured.nodal_diameters} {r.measured.family:<7} {r.measured.freq_hz:7.0f} Hz  "
+                f"FE {fe:>6}  {e}"
+            )
+            errs.append(1.0 if r.error is None else abs(r.error))
         print(
-            f"   n={r.measured.nodal_diameters} {r.measured.family:<7} {r.measured.freq_hz:7.0f} Hz  "
-            f"FE {fe:>6}  {e}"
+            f"   {'/'.join(group)}: mean |error| {100 * np.mean(errs):.2f} %, max {100 * np.max(errs):.2f} %"
+            + ("   (issue 4: every tyre mode within 5 %, mean within 3 %)" if "axial" in group else "")
         )
-        if r.error is not None:
-            errs.append(abs(r.error))
-    print(f"   mean |error| {100 * np.mean(errs):.1f} %, max {100 * np.max(errs):.1f} %")
+
+
+def sirio_convergence(sizes):
+    print("3c. sirio mesh convergence (Hz) of the measured tyre and web modes, labels included")
+    params = load_parameters("sirio")
+    measured = sorted(
+        measured_modes(params, n_range=(2, 6), for_update=True),
+        key=lambda m: (m.family == "web", m.freq_hz),
+    )
+    heads = [f"{m.nodal_diameters}{m.family[0]}{m.freq_hz:.0f}".rjust(7) for m in measured]
+    print("   size_mm " + " ".join(heads))
+    for h in sizes:
+        t0 = time.perf_counter()
+        wheel = solve_wheel(section_from_parameters(params, element_size_m=h), 6, 6700.0)
+        dt = time.perf_counter() - t0
+        matched = match_modes(wheel, measured)
+        cells = [("-" if r.fe_hz is None else f"{r.fe_hz:.0f}").rjust(7) for r in matched]
+        print(f"   {1e3 * h:7.0f} " + " ".join(cells) + f"   ({wheel.mesh.n_elements} elements, {dt:.1f} s)")
+
+
+def update_timing(out_dir):
+    print("5. sirio build with --update (least-squares refit of the [update] parameters)")
+    res = build_dataset("sirio", out_dir, update=True)
+    errs = [abs(r.error) for r in res.residuals if r.measured.family != "web" and r.error is not None]
+    print(
+        f"   {res.update.evaluations} FE solves, build {res.build_seconds:.0f} s; tyre modes after the "
+        f"refit: mean {100 * np.mean(errs):.2f} %, max {100 * np.max(errs):.2f} %"
+    )
 
 
 def appendix_a(offset_y_m=0.050, f_max_hz=5000.0):
@@ -143,11 +178,17 @@ def main():
     parser.add_argument(
         "--out", default="/tmp/loopsqueal_bench_fe", help="where the timing build writes files"
     )
+    parser.add_argument(
+        "--with-update", action="store_true", help="also time the sirio rebuild with --update (minutes)"
+    )
     args = parser.parse_args()
     timings(args.out)
     convergence((0.03, 0.015, 0.008) if args.quick else (0.03, 0.02, 0.015, 0.01, 0.008, 0.006))
     comparison()
+    sirio_convergence((0.015, 0.012, 0.008) if args.quick else (0.015, 0.012, 0.010, 0.008, 0.006))
     appendix_a()
+    if args.with_update:
+        update_timing(args.out)
 
 
 if __name__ == "__main__":

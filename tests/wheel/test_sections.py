@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from loopsqueal.validation import InputError
+from loopsqueal.wheel.fe.block_ring import BlockRingMaterial
 from loopsqueal.wheel.fe.element import element_geometry, gauss_3x3
 from loopsqueal.wheel.fe.material import IsotropicMaterial
 from loopsqueal.wheel.sections import MonoblocSection, ResilientSection
@@ -139,3 +140,22 @@ def test_bad_resilient_parameters_are_refused(kwargs, field):
 def test_incompressible_rubber_is_refused():
     with pytest.raises(InputError, match="poisson_ratio"):
         ResilientSection(rubber=IsotropicMaterial(36e6, 0.5, 1000.0, "rubber"))
+
+
+def test_resilient_section_takes_the_smeared_block_ring():
+    # the effective medium of separate blocks (thesis 3.1.1: half-filled gap) meshes as the rubber
+    # region; its elements carry a D matrix instead of the mixed element's G and kappa
+    blocks = BlockRingMaterial(40e6, 0.5, 1957.0, 0.5)
+    mesh = ResilientSection(element_size_m=0.03, rubber=blocks).mesh()
+    rubber = mesh.region_of("rubber")
+    g, kappa, rho = mesh.material_arrays()
+    d = mesh.constitutive_arrays()
+    assert np.all(g[rubber] == 0.0) and np.all(kappa[rubber] == 0.0)
+    np.testing.assert_array_equal(d[rubber[0]], blocks.constitutive_matrix())
+    assert np.all(d[mesh.region_of("tyre")] == 0.0)  # steel stays on the mixed element
+    assert np.all(rho[rubber] == blocks.density_kg_m3)
+
+
+def test_rubber_of_the_wrong_type_is_refused():
+    with pytest.raises(InputError, match="rubber"):
+        ResilientSection(rubber="rubber")

@@ -79,7 +79,8 @@ def test_bad_block_ring_is_refused(field, value):
 
 def test_frequencies_do_not_depend_on_the_regularising_residual():
     # the bonded faces leave no zero-energy field in the layer, so the hoop / z-theta residual only
-    # keeps D positive definite: ten times less changes the tyre modes by less than 1e-4
+    # keeps D positive definite: ten times less changes the tyre modes by less than 1e-5 (measured
+    # 1.3e-7 on the shipped sirio section)
     sec = ResilientSection(element_size_m=0.03, rubber=replace(BLOCKS, residual_fraction=1e-3))
     ref = solve_wheel(sec, 3, 3000.0)
     low = solve_wheel(replace(sec, rubber=replace(BLOCKS, residual_fraction=1e-4)), 3, 3000.0)
@@ -88,7 +89,7 @@ def test_frequencies_do_not_depend_on_the_regularising_residual():
             a = ref.find(n, family, 0 if family == "axial" else None)
             b = low.find(n, family, 0 if family == "axial" else None)
             assert a is not None and b is not None
-            assert b.freq_hz == pytest.approx(a.freq_hz, rel=1e-4)
+            assert b.freq_hz == pytest.approx(a.freq_hz, rel=1e-5)
 
 
 def test_effective_axial_shear_modulus_sets_only_the_r_z_shear():
