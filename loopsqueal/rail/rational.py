@@ -41,6 +41,7 @@ with a proper ``D`` and ``E`` term and enforces passivity for *scattering* data 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +49,8 @@ import numpy as np
 from loopsqueal.rail.rational_passivity import enforce_passivity as _enforce_passivity
 from loopsqueal.rail.rational_passivity import hamiltonian_crossings_hz, passivity_grid_hz
 from loopsqueal.validation import InputError, require_array, require_positive
+
+_AUTO_PAIRS = (12, 16, 20)
 
 __all__ = ["RationalMobility", "fit_rational_mobility", "fit_track_contact_mobility", "passivity_grid_hz"]
 
@@ -401,7 +404,8 @@ def fit_track_contact_mobility(
         band * extend``, 0.03 outside).
     n_pairs : int, optional
         Order; if omitted, 12, 16, 20 pairs are tried until the fit is passive with
-        ``max_relative_error <= target_error`` over ``band_hz`` (else the best passive one, else the best).
+        ``max_relative_error <= target_error`` over ``band_hz`` (else the best passive one, else the
+        best, with a warning).
     extend : float
         Factor by which the data extends beyond the band on both sides (>= 1).
     target_error : float
@@ -427,10 +431,17 @@ def fit_track_contact_mobility(
     if n_pairs is not None:
         return fit_rational_mobility(f, y, n_pairs=n_pairs, **options)
     fits = []
-    for k in (12, 16, 20):
+    for k in _AUTO_PAIRS:
         fit = fit_rational_mobility(f, y, n_pairs=k, **options)
         if fit.max_relative_error <= target_error and fit.is_passive:
             return fit
         fits.append(fit)
     passive = [x for x in fits if x.is_passive]
-    return min(passive or fits, key=lambda x: x.max_relative_error)
+    best = min(passive or fits, key=lambda x: x.max_relative_error)
+    warnings.warn(
+        f"rail fit: no order in {_AUTO_PAIRS} pairs is passive with max_relative_error <= {target_error}; "
+        f"using {best.order} poles with error {best.max_relative_error:.4f}, passive {best.is_passive} "
+        "(give n_pairs, or widen target_error)",
+        stacklevel=2,
+    )
+    return best

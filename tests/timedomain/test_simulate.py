@@ -57,3 +57,19 @@ def test_saturation_is_a_stick_slip_limit_cycle_with_harmonics():
     # the tone stays near the unstable pole (the cycle's frequency shifts with amplitude)
     assert d["dominant_freq_hz"] == pytest.approx(d["predicted_pole"]["freq_hz"], rel=0.05)
     assert 40.0 < d["spl_dba"] < 160.0
+
+
+def test_two_contacts_on_a_track_saturate_into_a_limit_cycle():
+    """Issue 7: the two-contact loop on a track integrates stably to a limit cycle (the thesis' two-
+    contact model never converged). References: the closed-loop pole for the growth; the period-by-period
+    amplitude for the cycle; the 2f harmonic of a nonlinear cycle."""
+    res = simulate(setup_from_case(load_case(DATA / "two-contact-track.toml")), duration_s=0.4)
+    d = res.to_dict()
+    assert d["limit_cycle"]  # last 20 periods' amplitudes within 2 %
+    # it grew from the 1e-5 m/s disturbance by far more than the criterion's factor 10
+    assert d["limit_cycle_amplitude_m_s"] > 1e3 * 1e-5
+    assert d["newton"]["unconverged_steps"] == 0  # every implicit step solved to tolerance
+    assert d["harmonics"][0]["freq_hz"] == pytest.approx(2 * d["dominant_freq_hz"], rel=0.01)
+    assert d["harmonics"][0]["relative_amplitude"] > 0.01
+    assert d["dominant_freq_hz"] == pytest.approx(d["predicted_pole"]["freq_hz"], rel=0.05)
+    assert np.all(np.isfinite(res.forces_n)) and res.normal_load_n.min() > 0.0
