@@ -18,7 +18,8 @@ mobility vanishes at zero frequency (``j omega / k``), but above a few hundred h
 Timoshenko-beam mobilities tend to constants (characteristic impedances) and the spin mobility keeps
 growing, so ``D`` is needed. Each DOF is balanced by its rms point mobility before fitting (so the
 spin entries, in other units, do not dominate) and each frequency weighted by ``1 / ||Y||_F``; the
-reported error is ``max ||Y_fit - Y||_F / ||Y||_F`` of the balanced matrix over the analysis band.
+reported error is ``max ||Y_fit - Y||_F / ||Y||_F`` over the analysis band of the matrix balanced by
+the rms point mobilities over that band.
 Unstable poles are flipped into the left half plane at every iteration, so the model is **stable by
 construction**.
 
@@ -362,15 +363,18 @@ def fit_rational_mobility(
     if enforce_passivity:
         model = RationalMobility(real_p, cplx_p, coef, f, 0.0, 0.0, 0.0, 0)
         coef, _, iters = _enforce_passivity(model, lhs, upper, m, band, max_passivity_iterations, 1e-6)
-    balanced = RationalMobility(real_p, cplx_p, coef, f, 0.0, 0.0, 0.0, iters)
     sel = (
         np.ones(f.size, bool) if error_band_hz is None else (f >= error_band_hz[0]) & (f <= error_band_hz[1])
     )
     if not np.any(sel):
         raise InputError(f"error_band_hz = {error_band_hz!r}: expected a band overlapping freq_hz")
-    err_max, err_rms = _errors(balanced.evaluate(f[sel]), yb[sel])
     coef = coef * bal[None, :, None] * bal[None, None, :]
-    out = RationalMobility(real_p, cplx_p, coef, f, err_max, err_rms, 0.0, iters)
+    out = RationalMobility(real_p, cplx_p, coef, f, 0.0, 0.0, 0.0, iters)
+    # the reported error: DOFs balanced by their rms point mobility over the error band itself
+    diag_e = np.sqrt(np.mean(np.abs(np.diagonal(y[sel], axis1=1, axis2=2)) ** 2, axis=0))
+    bal_e = np.where(diag_e > 0.0, np.sqrt(np.where(diag_e > 0.0, diag_e, 1.0)), 1.0)
+    scale_e = bal_e[None, :, None] * bal_e[None, None, :]
+    err_max, err_rms = _errors(out.evaluate(f[sel]) / scale_e, y[sel] / scale_e)
     lam_min = float(out.hermitian_eigenvalues(passivity_grid_hz(out.poles, band)).min())
     return RationalMobility(real_p, cplx_p, coef, f, err_max, err_rms, lam_min, iters)
 
