@@ -212,6 +212,8 @@ class FastsimSurface:
             int(nodes), float(origin_spacing), float(span),
         )  # fmt: skip
         self._lim = np.array([gr.xi(1.0) for gr in self.grids])
+        self._q_scale = np.array([gr.scale for gr in self.grids])
+        self._q_beta = np.array([gr.beta for gr in self.grids])
         self.fallback_states = 0
         self._corr = None
         g0 = require_array("anchor_creepage", anchor_creepage, shape=(3,))
@@ -226,15 +228,12 @@ class FastsimSurface:
     def _normalise(self, gamma: np.ndarray, load: np.ndarray):
         s = np.cbrt(load)
         bound = self.model.traction_bound(gamma, self.c1 * s)
-        xi = np.empty_like(gamma)
-        xi[:, 0] = gamma[:, 0] / (bound * s)
-        xi[:, 1] = gamma[:, 1] / (bound * s)
-        xi[:, 2] = gamma[:, 2] / bound
+        xi = gamma / (bound * s)[:, None]
+        xi[:, 2] *= s
         return xi, s, bound
 
     def _spline_t(self, xi: np.ndarray) -> np.ndarray:
-        q = np.stack([gr.to_q(xi[:, i]) for i, gr in enumerate(self.grids)], axis=1)
-        t = self.spline(q)
+        t = self.spline(np.arcsinh(xi / self._q_scale) / self._q_beta)
         if self._corr is not None:
             xi0, d0, g0, width = self._corr
             d = xi - xi0
@@ -267,7 +266,9 @@ class FastsimSurface:
         t = self.unit_forces(xi)
         mu = t * bound[:, None]
         mu[:, 2] *= s
-        return mu * self.model.direction_scale(gamma, self.c1 * s)
+        if self.model.falling_creepage == "per-direction":
+            mu *= self.model.direction_scale(gamma, self.c1 * s)
+        return mu
 
     def exact_mu(self, creepage, load_n) -> np.ndarray:
         """The same through FASTSIM itself (the reference the surface is checked against)."""
