@@ -213,9 +213,10 @@ class NonlinearContactLaw:
         return scale
 
     def surface_report(self) -> list:
-        """Per contact: the FASTSIM surface's accuracy report and fallback count, or None (direct)."""
+        """Per contact: the FASTSIM surface's accuracy report and count of states outside its table, or
+        None (FASTSIM called directly)."""
         return [
-            None if sf is None else {**sf.report, "fallback_states": sf.fallback_states}
+            None if sf is None else {**sf.report, "outside_states": sf.outside_states}
             for sf in self._surfaces
         ]
 

@@ -31,9 +31,13 @@ Table and accuracy
 Per axis, nodes uniform in ``q`` with ``xi_i = r_i A sinh(beta q)``, ``q`` in [-1, 1]: ``r_i`` is the
 creepage of linear theory's saturation (``1 / (G a1 b1 C11)``, ``1 / (G a1 b1 C22)``,
 ``1 / (G (a1 b1)^(3/2) C23)``), the spacing at ``xi = 0`` is ``origin_spacing`` r_i and the last node
-is at ``span`` r_i. ``T`` is odd, ``T(-xi) = -T(xi)``, so only half the table is computed. States
-outside the table (``|xi_i| > span r_i``, e.g. near loss of contact) are evaluated by FASTSIM itself,
-and counted. The spline's error against FASTSIM is measured when the surface is made
+is at ``span`` r_i. ``T`` is odd, ``T(-xi) = -T(xi)``, so only half the table is computed. A state
+outside the table (``|xi_i| > span r_i``: large creepage, or a load near loss of contact) is deep in
+full sliding, where FASTSIM's force depends on the direction of ``xi`` only; it is evaluated on the
+table's edge along its own direction (radial projection, continuous at the edge -- calling FASTSIM
+there instead would make the force law jump by the interpolation error, which stalls the
+integrator's Newton iterations). The projection's error against FASTSIM at 3 x the span is tested.
+The spline's error against FASTSIM is measured when the surface is made
 (:attr:`FastsimSurface.report`: maximum and RMS over random states around the steady state, in
 units of ``mu_b N``), and is carried into the simulation's JSON.
 
@@ -170,8 +174,8 @@ class FastsimSurface:
     report : dict
         ``nodes``, ``span``, ``max_error``, ``rms_error`` (of ``F / (mu_b N)`` against FASTSIM, the spin
         moment by ``s``), ``check_states``.
-    fallback_states : int
-        States evaluated by FASTSIM itself because they left the table (a running count).
+    outside_states : int
+        States that lay outside the table and were brought onto its edge (a running count).
     """
 
     def __init__(
@@ -214,7 +218,7 @@ class FastsimSurface:
         self._lim = np.array([gr.xi(1.0) for gr in self.grids])
         self._q_scale = np.array([gr.scale for gr in self.grids])
         self._q_beta = np.array([gr.beta for gr in self.grids])
-        self.fallback_states = 0
+        self.outside_states = 0
         self._corr = None
         g0 = require_array("anchor_creepage", anchor_creepage, shape=(3,))
         n0 = require_positive("anchor_load_n", anchor_load_n)
@@ -246,16 +250,16 @@ class FastsimSurface:
                              self.model.n_lat, self.model.pressure)  # fmt: skip
 
     def unit_forces(self, xi) -> np.ndarray:
-        """``T(xi)`` (k, 3): the surface inside the table, FASTSIM itself outside (counted)."""
+        """``T(xi)`` (k, 3) from the surface; a state outside the table is first brought onto its edge
+        along its own direction (counted in :attr:`outside_states`)."""
         xi = np.atleast_2d(np.asarray(xi, float))
-        inside = np.all(np.abs(xi) <= self._lim, axis=1)
-        if inside.all():
-            return self._spline_t(xi)
-        out = np.empty_like(xi)
-        out[inside] = self._spline_t(xi[inside])
-        out[~inside] = self._exact_t(xi[~inside])
-        self.fallback_states += int((~inside).sum())
-        return out
+        ratio = np.max(np.abs(xi) / self._lim, axis=1)
+        outside = ratio > 1.0
+        if outside.any():
+            xi = xi.copy()
+            xi[outside] /= ratio[outside, None]
+            self.outside_states += int(outside.sum())
+        return self._spline_t(xi)
 
     def mu(self, creepage, load_n) -> np.ndarray:
         """``mu = [F1/N, F2/N, M6/N]`` (k, 3) at creepage rows (k, 3) and loads (k,) > 0 [N], as

@@ -20,7 +20,8 @@ which keeps the very stiff adhesion branch of the creep law stable: during stick
 the order of the creep coefficients, ``G c^2 C_ij / V0``). The exact forces at the prediction --
 which the next step needs anyway -- then give the residual of the implicit equation; where the
 linearisation missed (a stick-slip transition, a contact opening or closing: the kinks of the force
-law) Newton iterations with the fresh Jacobian bring it within tolerance. The state is advanced with
+law) Newton iterations with the fresh Jacobian and a backtracking line search bring it within
+tolerance. The state is advanced with
 the exact end forces, so state and forces stay consistent (a prediction-only update lets single
 steps overshoot into spikes of the sliding velocity). An optional shift ``alpha`` of the hold towards
 the end of the step (``Gamma0 - alpha Gamma``, ``Gamma1 + alpha Gamma``) adds numerical damping on a
@@ -206,9 +207,16 @@ def integrate_loop(
             if np.any(np.abs(res) > tol):
                 newton_steps += 1
                 for _ in range(max_newton):
-                    z = z - np.linalg.solve(eye - g1 @ jr_z, res)
-                    r_z, jr_z, u_z = remainder(z)
-                    res = z - rhs - g1 @ r_z
+                    dz = np.linalg.solve(eye - g1 @ jr_z, res)
+                    size = np.max(np.abs(res) / tol)
+                    for _half in range(6):  # backtracking: across a kink a full step can overshoot
+                        trial = z - dz
+                        r_t, jr_t, u_t = remainder(trial)
+                        res_t = trial - rhs - g1 @ r_t
+                        if np.max(np.abs(res_t) / tol) < size:
+                            break
+                        dz = 0.5 * dz
+                    z, r_z, jr_z, u_z, res = trial, r_t, jr_t, u_t, res_t
                     if not np.any(np.abs(res) > tol):
                         break
                 else:

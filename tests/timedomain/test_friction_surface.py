@@ -84,16 +84,21 @@ def test_value_and_slope_at_the_steady_state_are_fastsims(steady):
     np.testing.assert_allclose(slope_s, slope_e, rtol=1e-3, atol=1e-6 * np.abs(slope_e).max())
 
 
-def test_surface_is_odd_and_states_outside_the_table_use_fastsim():
+def test_surface_is_odd_and_states_outside_the_table_are_projected_onto_its_edge():
     surf = _surface("coulomb", STEADY["tread"], check_states=0)
     xi = np.random.default_rng(0).uniform(-5, 5, (20, 3)) * surf._lim / surf.report["span"]
     # the spline itself (no anchoring term) is odd by construction of the table
     q = np.stack([gr.to_q(xi[:, i]) for i, gr in enumerate(surf.grids)], axis=1)
     np.testing.assert_allclose(surf.spline(-q), -surf.spline(q), atol=1e-12)
-    far = np.array([[3.0, 0.0, 0.0]]) * surf._lim  # beyond the last node
-    before = surf.fallback_states
-    np.testing.assert_allclose(surf.unit_forces(far), surf._exact_t(far), rtol=1e-12)
-    assert surf.fallback_states == before + 1
+    rng = np.random.default_rng(1)
+    direction = rng.normal(size=(200, 3))
+    far = 3.0 * direction / np.max(np.abs(direction) / surf._lim, axis=1)[:, None]  # 3 x beyond the edge
+    before = surf.outside_states
+    err = np.abs(surf.unit_forces(far) - surf._exact_t(far))
+    assert surf.outside_states == before + 200
+    # full sliding: FASTSIM's force depends on the direction only, to the adhesion zone left at the
+    # edge (|xi| = 300 saturation creepages): 0.5 % of mu N
+    assert err.max() < 5e-3
 
 
 @pytest.mark.parametrize(
