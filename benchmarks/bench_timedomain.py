@@ -4,6 +4,8 @@ Run: ``.venv/bin/python benchmarks/bench_timedomain.py [--duration-s T] [--bundl
 case, the state count, the step, the set-up time (rail fit, discretisation) and the integration rate.
 ``--bundled`` adds the thesis' Sirio two-contact and Sprinter check-rail cases (FE wheels, centre of
 their distributions) -- the issue's aim is 0.5 s of a two-contact squeal in under 60 s on one core.
+``--exact-fastsim`` calls FASTSIM at every step instead of its precomputed surface (the comparison);
+``--points-per-period`` sets the step (default 20, as ``simulate``).
 """
 
 from __future__ import annotations
@@ -19,13 +21,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 DATA = Path(__file__).resolve().parents[1] / "tests" / "timedomain" / "data"
 
 
-def _bench(label, case, raw, duration):
+def _bench(label, case, raw, duration, nodes, ppp):
     from loopsqueal.timedomain import setup_from_case, simulate
 
     t0 = time.perf_counter()
-    setup = setup_from_case(case, raw=raw)
+    setup = setup_from_case(case, raw=raw, surface_nodes=nodes)
     t1 = time.perf_counter()
-    res = simulate(setup, duration_s=duration, stability_poles=False)
+    res = simulate(setup, duration_s=duration, stability_poles=False, points_per_period=ppp)
     t2 = time.perf_counter()
     d = res.to_dict()
     run = t2 - t1
@@ -34,7 +36,8 @@ def _bench(label, case, raw, duration):
         f"{label:34s} contacts {len(case.contacts)}  modes {setup.plant.n_modes:4d}  "
         f"states {setup.plant.n_states:4d}  dt {d['dt_s'] * 1e6:6.2f} us  setup {t1 - t0:6.1f} s  "
         f"run {run:7.1f} s  -> {duration / run:.4f} simulated s per s  ({per_step:.3f} ms/step)  "
-        f"limit cycle {d['limit_cycle']}",
+        f"limit cycle {d['limit_cycle']}  newton {d['newton']['newton_steps']}/{d['newton']['steps']} "
+        f"(unconverged {d['newton']['unconverged_steps']})",
         flush=True,
     )
 
@@ -43,18 +46,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--duration-s", type=float, default=0.1)
     parser.add_argument("--bundled", action="store_true")
+    parser.add_argument(
+        "--exact-fastsim", action="store_true", help="call FASTSIM at every step instead of its surface"
+    )
+    parser.add_argument("--points-per-period", type=int, default=20)
     args = parser.parse_args()
+    from loopsqueal.timedomain.friction_surface import DEFAULT_NODES
+
+    nodes = None if args.exact_fastsim else DEFAULT_NODES
+    ppp = args.points_per_period
     from loopsqueal.loop import load_case
 
     for name in ("stick-slip-rigid", "one-contact-track", "two-contact-track"):
-        _bench(name + " (two-mode wheel)", load_case(DATA / f"{name}.toml"), None, args.duration_s)
+        _bench(
+            name + " (two-mode wheel)", load_case(DATA / f"{name}.toml"), None, args.duration_s, nodes, ppp
+        )
     if args.bundled:
         from loopsqueal.studies.uncertain import load_uncertain_case, parse_deterministic
 
         for name in ("sirio-two-contact-inner", "sprinter-check-rail"):
             u = load_uncertain_case(name)
             data = u.case_dict(u.centre())
-            _bench(name + " (centre)", parse_deterministic(u.path, data), data, args.duration_s)
+            _bench(name + " (centre)", parse_deterministic(u.path, data), data, args.duration_s, nodes, ppp)
 
 
 if __name__ == "__main__":
