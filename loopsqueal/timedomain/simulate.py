@@ -6,8 +6,10 @@ histories, the growth rate and frequency fitted to the linear regime (matrix pen
 :func:`~.signals.fit_poles`), the limit cycle, the dominant squeal frequency, stick-slip, harmonics,
 the A-weighted SPL at 7.5 m (:mod:`.radiation`) and, for comparison, the closed-loop poles of the
 same loop: ``predicted_pole`` from the stability toolbox (exact for a rigid rail; frozen analytic
-track otherwise) and ``model_pole``, the exact eigenvalue of the simulated linear system (with the
-rational rail).
+track otherwise), ``predicted_pole_rational_rail`` (on a track: that pole refined by the stability
+toolbox with the rail's rational model evaluated at the complex pole, which matters when the growth
+rate is a sizeable fraction of the frequency) and ``model_pole``, the exact eigenvalue of the
+simulated linear system.
 """
 
 from __future__ import annotations
@@ -81,6 +83,7 @@ class SimulationResult:
     spl: dict
     rail_fit: dict | None = None
     info: dict = field(default_factory=dict)
+    predicted_pole_rational_rail: complex | None = None
 
     @property
     def initial_pole(self) -> complex:
@@ -111,6 +114,12 @@ class SimulationResult:
             "predicted_pole": None
             if pp is None
             else {"freq_hz": float(pp.imag / (2 * np.pi)), "growth_rate_per_s": float(pp.real)},
+            "predicted_pole_rational_rail": None
+            if self.predicted_pole_rational_rail is None
+            else {
+                "freq_hz": float(self.predicted_pole_rational_rail.imag / (2 * np.pi)),
+                "growth_rate_per_s": float(self.predicted_pole_rational_rail.real),
+            },
             "model_pole": {
                 "freq_hz": float(self.model_pole.imag / (2 * np.pi)),
                 "growth_rate_per_s": float(self.model_pole.real),
@@ -272,11 +281,17 @@ def simulate(
     lam = np.linalg.eigvals(disc.a_cl)
     lam = lam[np.abs(lam) > 1e-6 * np.abs(lam).max()]
     model_pole = dominant_pole(lam)
-    predicted = None
+    predicted = predicted_rational = None
     if stability_poles:
+        from loopsqueal.stability import refine_with_exact_rail
         from loopsqueal.stability.poles import closed_loop_poles_response
 
         predicted = dominant_pole(closed_loop_poles_response(loop).poles)
+        if setup.rail_model is not None:
+            # the frozen-rail pole continued to the rail model's value at the complex pole itself: for
+            # a strongly unstable pole (growth ~ frequency) the frozen approximation is coarse
+            roots, ok = refine_with_exact_rail(loop, [predicted], lambda sv: setup.rail_model.evaluate(s=sv))
+            predicted_rational = complex(roots[0]) if bool(ok[0]) else None
     # dominant channel: the largest translational sliding-velocity amplitude over the second half (the
     # spin sliding velocity, in rad/s, is not comparable with them)
     half = slice(raw.time_s.size // 2, None)
@@ -326,6 +341,7 @@ def simulate(
         linear=bool(law.is_linear),
         growth=growth,
         predicted_pole=predicted,
+        predicted_pole_rational_rail=predicted_rational,
         model_pole=model_pole,
         limit_cycle=cycle,
         dominant_channel=(int(c_dom), _DIRS[int(d_dom)]),

@@ -28,6 +28,12 @@ def test_linear_regime_growth_and_frequency_equal_the_unstable_pole(name):
     # issue 7: growth rate within 5 %, frequency within 0.5 % of the dominant unstable pole
     assert res.initial_growth_rate_per_s == pytest.approx(pole.real, rel=0.05)
     assert res.initial_freq_hz == pytest.approx(pole.imag / (2 * np.pi), rel=0.005)
+    # the same pole refined with the rail's rational model at complex s (the stability toolbox's Newton
+    # on det(I - Q(s))): what is left is the friction slope, central differences in the frequency
+    # domain against the time domain's one-sided ones (a few 0.1 %)
+    exact = res.predicted_pole_rational_rail
+    assert res.initial_growth_rate_per_s == pytest.approx(exact.real, rel=0.01)
+    assert res.initial_freq_hz == pytest.approx(exact.imag / (2 * np.pi), rel=1e-4)
 
 
 def test_stable_case_decays_at_the_least_damped_pole():
