@@ -53,13 +53,15 @@ def test_shipped_sirio_meets_the_issue_4_accuracy_target(shipped):
 
 
 def test_shipped_file_is_what_the_parameter_file_builds(shipped):
-    # guards against a stale data file: the n <= 3 modes solved now from sirio.toml at its own mesh
-    # must equal the shipped ones (same mesh and solver: only eigen-solver round-off, < 1e-6)
+    # guards against a stale data file: the n = 2, 3 tyre modes solved now from sirio.toml at its own
+    # mesh must equal the shipped ones (same mesh and solver: only eigen-solver round-off, < 1e-6)
     params = load_parameters("sirio")
     wheel = solve_wheel(section_from_parameters(params), 3, 1600.0)
-    for m in wheel.modes:
-        if m.nodal_diameters >= 2 and m.family in ("axial", "radial"):
-            assert _lowest(shipped, m.nodal_diameters, m.family) == pytest.approx(m.freq_hz, rel=1e-6)
-            break
-    else:
-        pytest.fail("no n >= 2 tyre mode below 1600 Hz")
+    checked = 0
+    for n in (2, 3):
+        for family in ("axial", "radial"):
+            mode = wheel.find(n, family, 0 if family == "axial" else None)
+            assert mode is not None
+            assert _lowest(shipped, n, family) == pytest.approx(mode.freq_hz, rel=1e-6)
+            checked += 1
+    assert checked == 4
