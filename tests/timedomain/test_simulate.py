@@ -79,3 +79,23 @@ def test_two_contacts_on_a_track_saturate_into_a_limit_cycle():
     assert d["harmonics"][0]["relative_amplitude"] > 0.01
     assert d["dominant_freq_hz"] == pytest.approx(d["predicted_pole"]["freq_hz"], rel=0.05)
     assert np.all(np.isfinite(res.forces_n)) and res.normal_load_n.min() > 0.0
+
+
+def test_bundled_sirio_two_contact_case_settles_into_stick_slip():
+    """Issue 7 on the thesis' own two-contact case (Table 7.3, inner wheel, tread and flange on the
+    grooved rail, FE wheel): the integration is stable and reaches a stick-slip limit cycle (~25 s)."""
+    from loopsqueal.studies.uncertain import load_uncertain_case, parse_deterministic
+
+    u = load_uncertain_case("sirio-two-contact-inner")
+    data = u.case_dict(u.centre())
+    setup = setup_from_case(parse_deterministic(u.path, data), raw=data)
+    res = simulate(setup, duration_s=0.2, stability_poles=False)
+    d = res.to_dict()
+    assert d["limit_cycle"] and d["stick_slip"]
+    assert d["rail_fit"]["max_relative_error"] < 0.02 and d["rail_fit"]["passive"]
+    # the linear regime grew at the exact pole of the simulated linear loop (the integrator is exact on
+    # the linear part; the fit window is short for a pole this strong: 5 %)
+    assert d["initial_growth_rate_per_s"] == pytest.approx(d["model_pole"]["growth_rate_per_s"], rel=0.05)
+    assert np.all(np.isfinite(res.sliding_velocity_m_s))
+    # stable integration: no step blew up the sliding velocity beyond physical bounds (the rolling speed)
+    assert np.abs(res.sliding_velocity_m_s[:, :, :2]).max() < res.v0_m_s
