@@ -52,6 +52,22 @@ def test_nonlinear_case_reaches_a_limit_cycle(capsys):
     assert d["spl_dba"] > 40.0
 
 
+def test_friction_surface_and_fastsim_itself_give_the_same_cycle(capsys):
+    """Reference: the same simulation with FASTSIM called at every step (--friction fastsim)."""
+    out = {}
+    for friction in ("surface", "fastsim"):
+        argv = ["simulate", str(DATA / "stick-slip-rigid.toml"), "--duration-s", "0.15", "--json"]
+        assert main([*argv, "--friction", friction]) == 0
+        out[friction] = json.loads(capsys.readouterr().out)
+    s, f = out["surface"], out["fastsim"]
+    assert "friction_surface" in s and f["friction_surface"] == [None]
+    # the linear regime: value and slope of the surface are FASTSIM's at the steady state
+    assert s["initial_growth_rate_per_s"] == pytest.approx(f["initial_growth_rate_per_s"], rel=0.01)
+    # the stick-slip cycle: the surface is within 0.8 % of mu N of FASTSIM everywhere
+    assert s["limit_cycle_amplitude_m_s"] == pytest.approx(f["limit_cycle_amplitude_m_s"], rel=0.02)
+    assert s["dominant_freq_hz"] == pytest.approx(f["dominant_freq_hz"], rel=0.005)
+
+
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
