@@ -63,52 +63,86 @@ def plot_occurrence(result, path=None, *, criterion=None):
 def plot_simulation(result, path=None):
     """Time-domain figure in the style of thesis Figs 6.30-6.32 (a ``SimulationResult``).
 
-    Rows: (1) sliding velocity of the dominant direction and the wheel and rail velocities there,
-    normalised by V0 (Fig. 6.30 top); (2) their spectra (Fig. 6.30 bottom); (3) dynamic compression of
-    the contact springs (Fig. 6.31 top); (4) A-weighted SPL per spectral line at 7.5 m (Fig. 6.32).
+    Rows: (1) the total sliding velocity ``gamma0 V0 + v^s`` of the dominant direction and the wheel
+    and rail velocities there, normalised by V0 (Fig. 6.30 top); (2) the last five periods of the
+    tone, where stick (total sliding velocity zero) and the normal loads show (Fig. 6.31); (3) the
+    spectra of the second half (Fig. 6.30 bottom), up to the fifth harmonic; (4) dynamic compression
+    of the contact springs (Fig. 6.31 top); (5) A-weighted SPL per spectral line at 7.5 m (Fig. 6.32).
     """
+    import textwrap
+
     import numpy as np
 
     from loopsqueal.timedomain.signals import amplitude_spectrum
 
     plt = _pyplot()
-    fig, axes = plt.subplots(4, 1, figsize=(8, 11))
+    fig, axes = plt.subplots(5, 1, figsize=(9, 14))
     t = result.time_s
     c, direction = result.dominant_channel
     d = ("x", "y", "spin").index(direction)
     dof = 4 * c + (0, 1, 3)[d]
     v0 = result.v0_m_s
-    vs = result.sliding_velocity_m_s[:, c, d]
+    steady = float(result.steady_sliding_m_s[c, d])
+    vs = steady + result.sliding_velocity_m_s[:, c, d]
     vw = result.wheel_velocity_m_s[:, dof]
     vr = result.rail_velocity_m_s[:, dof]
+    unit = "[rad/m]" if direction == "spin" else "[-]"
+    fig.suptitle("\n".join(textwrap.wrap(f"{result.title}: contact {c}, {direction}", 90)), fontsize=10)
     ax = axes[0]
-    ax.plot(t, vw / v0, label="wheel", lw=0.6)
-    ax.plot(t, vr / v0, label="rail", lw=0.6)
-    ax.plot(t, vs / v0, label="sliding", lw=0.6)
+    ax.plot(t, vs / v0, label="sliding (total)", lw=0.6, color="C2")
+    ax.plot(t, vw / v0, label="wheel", lw=0.6, color="C0")
+    ax.plot(t, vr / v0, label="rail", lw=0.6, color="C1")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel(f"{direction} velocity / V0 [-]")
-    ax.set_title(f"{result.title}: contact {c}, {direction}")
-    ax.legend(loc="upper left")
-    half = slice(t.size // 2, None)
+    ax.set_ylabel(f"{direction} velocity / V0 {unit}")
+    ax.legend(loc="upper right", fontsize=8)
     ax = axes[1]
-    for sig, lab in ((vw, "wheel"), (vr, "rail"), (vs, "sliding")):
-        f, a = amplitude_spectrum(t[half], sig[half])
-        ax.semilogy(f, np.maximum(a, 1e-300), label=lab, lw=0.6)
+    f_dom = float(result.dominant_freq_hz)
+    last = t >= t[-1] - 5.0 / f_dom if f_dom > 0 else np.ones(t.size, bool)
+    ax.plot(t[last] * 1e3, vs[last] / v0, lw=1.0, color="C2", label="sliding (total)")
+    ax.axhline(0.0, color="k", lw=0.5)
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel(f"sliding / V0 {unit}")
+    ax.set_title(
+        f"last 5 periods of {f_dom:.0f} Hz: stick-slip {result.stick_slip}, limit cycle "
+        f"{result.limit_cycle.detected}",
+        fontsize=9,
+    )
+    right = ax.twinx()
+    for k in range(result.normal_load_n.shape[1]):
+        right.plot(t[last] * 1e3, result.normal_load_n[last, k] * 1e-3, lw=0.6, ls="--", color=f"C{3 + k}",
+                   label=f"N contact {k}")  # fmt: skip
+    right.set_ylabel("normal load [kN]")
+    right.legend(loc="upper right", fontsize=8)
+    half = slice(t.size // 2, None)
+    nyquist = 0.5 / (t[1] - t[0])
+    top = min(nyquist, max(6.0 * f_dom, 1.25 * float(result.info.get("f_max_hz", 0.0))))
+    ax = axes[2]
+    peak = 0.0
+    for sig, lab, col in ((vs, "sliding", "C2"), (vw, "wheel", "C0"), (vr, "rail", "C1")):
+        f, a = amplitude_spectrum(t[half], sig[half] - sig[half].mean())
+        if not np.any(a > 0.0):
+            continue  # a rigid rail does not move
+        peak = max(peak, float(a.max()))
+        ax.semilogy(f, np.maximum(a, 1e-300), label=lab, lw=0.6, color=col)
+    ax.set_xlim(0.0, top)
+    if peak > 0.0:
+        ax.set_ylim(peak * 1e-9, peak * 3.0)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("amplitude [m/s]")
-    ax.legend(loc="upper right")
-    ax = axes[2]
+    ax.legend(loc="upper right", fontsize=8)
+    ax = axes[3]
     for k in range(result.compression_m.shape[1]):
         ax.plot(t, result.compression_m[:, k] * 1e6, lw=0.6, label=f"contact {k}")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("compression [um]")
-    ax.legend(loc="upper left")
-    ax = axes[3]
+    ax.legend(loc="upper right", fontsize=8)
+    ax = axes[4]
     f, lev = result.spl["freq_hz"], result.spl["band_spl_dba"]
     ax.plot(f, lev, lw=0.6)
+    ax.set_xlim(0.0, top)
     ax.set_ylim(max(lev.max() - 80.0, 0.0), lev.max() + 5.0)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("SPL at 7.5 m [dB(A)]")
-    ax.set_title(f"overall {result.spl['spl_dba']:.1f} dB(A)")
+    ax.set_title(f"overall {result.spl['spl_dba']:.1f} dB(A)", fontsize=9)
     fig.tight_layout()
     return _finish(fig, path)
