@@ -26,10 +26,11 @@ construction**.
 Passivity (the model absorbs power for every force history) means the Hermitian part of the
 mobility, which for a reciprocal (symmetric) matrix is ``Re Y(j omega)``, is positive semi-definite
 at every frequency. It is certified exactly by the Hamiltonian-matrix test
-(:meth:`RationalMobility.passivity_certificate`) and, for the enforcement, checked on a dense grid:
-logarithmic from far below to far above the band,
-plus, around every pole, points spread over +-4 half-power bandwidths (a violation of a rational
-model is a smooth bump no narrower than the bandwidth of its nearest pole). Violations are removed
+(:meth:`RationalMobility.passivity_certificate`): violations it finds between the points of the dense
+check grid below are added to that grid and the enforcement repeated. The grid is logarithmic from
+far below to far above the band, plus, around every pole, points spread over +-4 half-power
+bandwidths; a violation can still fall between its points (one of 3 Hz width near 12.3 kHz did, on
+the Sirio two-contact rail), which is why the exact test is needed. Violations are removed
 by residue perturbation (Gustavsen & Semlyen, "Enforcing passivity for admittance matrices
 approximated by rational functions", *IEEE Trans. Power Systems* 16 (2001) 97-104): the smallest
 change of the residues, measured by the change of the response on the fit grid, that lifts every
@@ -48,10 +49,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from loopsqueal.rail.rational_passivity import enforce_passivity as _enforce_passivity
-from loopsqueal.rail.rational_passivity import hamiltonian_crossings_hz, passivity_grid_hz
+from loopsqueal.rail.rational_passivity import (
+    hamiltonian_crossings_hz,
+    passivity_grid_hz,
+    violation_points_hz,
+)
 from loopsqueal.validation import InputError, require_array, require_positive
 
 _AUTO_PAIRS = (12, 16, 20)
+_HAMILTONIAN_ROUNDS = 4
 
 __all__ = ["RationalMobility", "fit_rational_mobility", "fit_track_contact_mobility", "passivity_grid_hz"]
 
@@ -125,6 +131,9 @@ class RationalMobility:
         Smallest eigenvalue of ``Re Y(j omega)`` on :func:`passivity_grid_hz` [m/(N s)] (>= 0: passive).
     passivity_iterations : int
         Residue-perturbation passes that were needed (0: the fit was passive as found).
+    passivity_certified : bool or None
+        Whether the exact Hamiltonian test (:meth:`passivity_certificate`) passed after the
+        enforcement (None: not enforced).
     """
 
     real_poles: np.ndarray
@@ -135,6 +144,7 @@ class RationalMobility:
     rms_relative_error: float
     min_hermitian_eigenvalue: float
     passivity_iterations: int
+    passivity_certified: bool | None = None
 
     @property
     def order(self) -> int:
@@ -158,8 +168,9 @@ class RationalMobility:
 
     @property
     def is_passive(self) -> bool:
-        """``Re Y(j omega)`` positive semi-definite on the dense passivity grid."""
-        return self.min_hermitian_eigenvalue >= 0.0
+        """``Re Y(j omega)`` positive semi-definite on the dense passivity grid and, when it was run,
+        by the Hamiltonian test (:attr:`passivity_certified`)."""
+        return self.min_hermitian_eigenvalue >= 0.0 and self.passivity_certified is not False
 
     def evaluate(self, freq_hz=None, *, s=None) -> np.ndarray:
         """Return ``Y`` at ``freq_hz`` [Hz] (``s = j 2 pi f``) or complex ``s`` [rad/s], (n, m, m)."""
@@ -236,6 +247,7 @@ class RationalMobility:
             "passive": self.is_passive,
             "min_hermitian_eigenvalue": float(self.min_hermitian_eigenvalue),
             "passivity_iterations": int(self.passivity_iterations),
+            "passivity_certified": self.passivity_certified,
         }
 
 
@@ -360,9 +372,23 @@ def fit_rational_mobility(
         coef[:, b, a] = coef_upper[:, e]
     band = (f[0], f[-1])
     iters = 0
+    certified = None
     if enforce_passivity:
         model = RationalMobility(real_p, cplx_p, coef, f, 0.0, 0.0, 0.0, 0)
-        coef, _, iters = _enforce_passivity(model, lhs, upper, m, band, max_passivity_iterations, 1e-6)
+        extra = np.zeros(0)
+        for _ in range(_HAMILTONIAN_ROUNDS):
+            # enforce on the grid, then certify exactly; a violation between grid points (the
+            # Hamiltonian's crossings) joins the grid and the enforcement is repeated
+            coef_b, _, iters = _enforce_passivity(
+                model, lhs, upper, m, band, max_passivity_iterations, 1e-6, extra
+            )
+            trial = RationalMobility(real_p, cplx_p, coef_b, f, 0.0, 0.0, 0.0, iters)
+            cert = trial.passivity_certificate()
+            certified = cert["certified"]
+            if certified:
+                break
+            extra = np.union1d(extra, violation_points_hz(cert["crossings_hz"]))
+        coef = coef_b
     sel = (
         np.ones(f.size, bool) if error_band_hz is None else (f >= error_band_hz[0]) & (f <= error_band_hz[1])
     )
@@ -376,7 +402,7 @@ def fit_rational_mobility(
     scale_e = bal_e[None, :, None] * bal_e[None, None, :]
     err_max, err_rms = _errors(out.evaluate(f[sel]) / scale_e, y[sel] / scale_e)
     lam_min = float(out.hermitian_eigenvalues(passivity_grid_hz(out.poles, band)).min())
-    return RationalMobility(real_p, cplx_p, coef, f, err_max, err_rms, lam_min, iters)
+    return RationalMobility(real_p, cplx_p, coef, f, err_max, err_rms, lam_min, iters, certified)
 
 
 def fit_track_contact_mobility(

@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["passivity_grid_hz", "enforce_passivity", "hamiltonian_crossings_hz"]
+__all__ = ["passivity_grid_hz", "enforce_passivity", "hamiltonian_crossings_hz", "violation_points_hz"]
 
 
-def passivity_grid_hz(model_poles: np.ndarray, band_hz) -> np.ndarray:
+def passivity_grid_hz(model_poles: np.ndarray, band_hz, extra_hz=()) -> np.ndarray:
     """Dense check grid [Hz]: 12000 log points from band/1000 to band*30, +-4 bandwidths at every pole,
-    and 1 GHz for the value at infinity (the feed-through D)."""
+    1 GHz for the value at infinity (the feed-through D), and ``extra_hz`` (violations the Hamiltonian
+    test found between grid points)."""
     lo, hi = float(band_hz[0]), float(band_hz[1])
     base = np.geomspace(lo * 1e-3, hi * 30.0, 12000)
     up = model_poles[model_poles.imag > 0]
@@ -21,20 +22,22 @@ def passivity_grid_hz(model_poles: np.ndarray, band_hz) -> np.ndarray:
     width = np.abs(up.real) / (2 * np.pi)
     local = (centre[:, None] + width[:, None] * np.linspace(-4.0, 4.0, 33)[None, :]).ravel()
     # 1 GHz stands for infinity (Y -> D there to 1e-6 of the pole terms at the band's top)
-    return np.unique(np.concatenate([base, local[local > 0], [1e9]]))
+    extra = np.asarray(extra_hz, float).ravel()
+    return np.unique(np.concatenate([base, local[local > 0], [1e9], extra[extra > 0]]))
 
 
-def enforce_passivity(model, lhs, upper, m, band, max_iter, margin_rel):
+def enforce_passivity(model, lhs, upper, m, band, max_iter, margin_rel, extra_hz=()):
     """Residue perturbation until Re Y(j omega) >= 0 on the check grid (see module docstring).
 
     ``model`` is the balanced fit, ``lhs`` its weighted real least-squares matrix, ``upper`` the fitted
-    (a, b) entries; returns ``(coefficients, min eigenvalue, passes)``.
+    (a, b) entries; ``extra_hz`` are added to the check grid; returns ``(coefficients, min eigenvalue,
+    passes)``.
     """
     from loopsqueal.rail.rational import RationalMobility, _basis, _real_rows
 
     # change of the response measured on the fit data and, relative to the model, on the whole check
     # grid (so that lifting an out-of-band violation cannot buy a large change elsewhere)
-    grid0 = passivity_grid_hz(model.poles, band)
+    grid0 = passivity_grid_hz(model.poles, band, extra_hz)
     y0 = model.evaluate(grid0)
     w0 = 1.0 / np.maximum(np.linalg.norm(y0, axis=(1, 2)), 1e-300)
     outer = _real_rows(w0[:, None] * _basis(2j * np.pi * grid0, model.real_poles, model.complex_poles))
@@ -47,7 +50,7 @@ def enforce_passivity(model, lhs, upper, m, band, max_iter, margin_rel):
         trial = RationalMobility(
             model.real_poles, model.complex_poles, coef, model.freq_hz, 0.0, 0.0, 0.0, it
         )
-        grid = passivity_grid_hz(trial.poles, band)
+        grid = passivity_grid_hz(trial.poles, band, extra_hz)
         y = trial.evaluate(grid)
         herm = 0.5 * (y + np.conj(np.swapaxes(y, 1, 2))).real
         lam, vec = np.linalg.eigh(herm)
@@ -145,3 +148,14 @@ def hamiltonian_crossings_hz(a, b, c, d, *, shift: float = 0.0, rel_tol: float =
     scale = np.maximum(np.abs(lam), 1.0)
     imag = lam[(np.abs(lam.real) <= rel_tol * scale) & (lam.imag >= 0.0)]
     return np.sort(imag.imag / (2.0 * np.pi))
+
+
+def violation_points_hz(crossings_hz: np.ndarray) -> np.ndarray:
+    """Check points [Hz] for the intervals between Hamiltonian crossings: each crossing, the midpoint
+    of each pair of neighbours and points 0.1 % either side (where the eigenvalue may be negative)."""
+    c = np.sort(np.asarray(crossings_hz, float))
+    c = c[c > 0]
+    if c.size == 0:
+        return c
+    mids = 0.5 * (c[1:] + c[:-1])
+    return np.unique(np.concatenate([c, mids, c * (1 - 1e-3), c * (1 + 1e-3)]))

@@ -100,9 +100,11 @@ def test_bad_input_is_refused_by_name(kwargs, needle):
         fit_rational_mobility(args.pop("freq_hz"), args.pop("mobility"), **args)
 
 
+@pytest.mark.parametrize("track", ["uic60-ballasted", "grooved-tram"])
 @pytest.mark.parametrize("contacts", [ONE, TWO], ids=["one-contact", "two-contacts"])
-def test_hamiltonian_certificate_of_the_track_fits(contacts):
-    fit = fit_track_contact_mobility(load_track("uic60-ballasted"), *contacts, BAND)
+def test_hamiltonian_certificate_of_the_track_fits(track, contacts):
+    fit = fit_track_contact_mobility(load_track(track), *contacts, BAND)
+    assert fit.passivity_certified  # the fit's own enforcement ends with the exact test
     cert = fit.passivity_certificate()
     # Re Y > -1e-9 max|Y| at EVERY frequency (no crossing of the shifted Hermitian part): the exact
     # counterpart of the dense grid above
