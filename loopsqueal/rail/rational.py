@@ -229,10 +229,16 @@ class RationalMobility:
         Checks that ``Re Y(j omega) > -shift I`` everywhere, ``shift = shift_rel * max |Y|`` over the
         fit data (:func:`~loopsqueal.rail.rational_passivity.hamiltonian_crossings_hz`; the shift makes
         the test usable when ``D`` is singular). Returns ``certified``, ``shift`` [m/(N s)] and the
-        ``crossings_hz`` found (empty when certified).
+        ``crossings_hz`` found (empty when certified; also empty, with ``feedthrough_min``, when the
+        feed-through itself is not positive semi-definite within the shift).
         """
         shift = require_positive("shift_rel", shift_rel) * float(np.abs(self.evaluate(self.freq_hz)).max())
-        crossings = hamiltonian_crossings_hz(*self.state_matrices(), shift=shift)
+        a, b, c, d = self.state_matrices()
+        d_min = float(np.linalg.eigvalsh(0.5 * (d + d.T)).min())
+        if d_min <= -0.5 * shift:
+            # the Hermitian part at infinity (the feed-through) is already below -shift: not passive
+            return {"certified": False, "shift": shift, "crossings_hz": [], "feedthrough_min": d_min}
+        crossings = hamiltonian_crossings_hz(a, b, c, d, shift=shift)
         return {"certified": bool(crossings.size == 0), "shift": shift, "crossings_hz": crossings.tolist()}
 
     def summary(self) -> dict:

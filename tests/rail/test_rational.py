@@ -124,3 +124,15 @@ def test_hamiltonian_crossings_are_where_the_hermitian_eigenvalue_crosses_the_le
     assert found.size == sweep.size > 0
     # the sweep brackets each crossing within one grid step (ratio 1.0004)
     np.testing.assert_allclose(found, sweep, rtol=1e-3)
+
+
+def test_certificate_refuses_a_feedthrough_below_zero():
+    """Re Y(j inf) = the symmetric part of D: a negative eigenvalue there is a violation at high
+    frequency, reported without running the Hamiltonian (whose R would not be positive definite)."""
+    from dataclasses import replace
+
+    fit = fit_track_contact_mobility(load_track("uic60-ballasted"), *ONE, BAND)
+    coef = fit.coefficients.copy()
+    coef[-1] -= 2.0 * np.abs(coef[-1]).max() * np.eye(coef.shape[1])
+    cert = replace(fit, coefficients=coef).passivity_certificate()
+    assert not cert["certified"] and cert["feedthrough_min"] < 0.0
