@@ -23,6 +23,7 @@ from loopsqueal.loop.algebra import block_diagonal, k2c_matrix, normal_indices, 
 from loopsqueal.loop.contacts import LoopContact
 from loopsqueal.loop.response import LoopResponse
 from loopsqueal.validation import InputError, require_array, require_finite, require_positive
+from loopsqueal.wheel.modal_sum import modal_sum_products
 
 __all__ = ["SquealLoop"]
 
@@ -59,6 +60,8 @@ class SquealLoop:
     rail: object = None
     friction_gain: float = 1.0
     _pair_products: np.ndarray = field(init=False, repr=False, compare=False)
+    _pair_upper: np.ndarray = field(init=False, repr=False, compare=False)
+    _pair_gather: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         f = require_array("wheel_freq_hz", self.wheel_freq_hz, ndim=1, positive=True)
@@ -87,6 +90,12 @@ class SquealLoop:
             )
         m = phi.shape[1]
         object.__setattr__(self, "_pair_products", (phi[:, :, None] * phi[:, None, :]).reshape(f.size, m * m))
+        # the wheel mobility is symmetric: the modal sum runs over the m (m + 1) / 2 distinct pairs only
+        iu, ju = np.triu_indices(m)
+        col = np.empty((m, m), dtype=int)
+        col[iu, ju] = col[ju, iu] = np.arange(iu.size)
+        object.__setattr__(self, "_pair_upper", np.ascontiguousarray(phi[:, iu] * phi[:, ju]))
+        object.__setattr__(self, "_pair_gather", col.ravel())
 
     # ----------------------------------------------------------------- sizes and gains
     @property
@@ -144,19 +153,10 @@ class SquealLoop:
         Exact modal sum (thesis eq. 6.20) at any complex ``s``.
         """
         s = np.atleast_1d(np.asarray(s, dtype=complex))
-        w = 2.0 * np.pi * self.wheel_freq_hz
         m = 4 * self.n_contacts
-        if np.all(s.real == 0.0):
-            # on the imaginary axis in real arithmetic: h = j om / (w^2 - om^2 + 2 j zeta w om)
-            om = s.imag[:, None]
-            den_r = w**2 - om**2
-            den_i = 2.0 * self.wheel_damping_ratio * w * om
-            mag = den_r**2 + den_i**2
-            hr, hi = om * den_i / mag, om * den_r / mag
-            out = (hr @ self._pair_products) + 1j * (hi @ self._pair_products)
-            return out.reshape(s.size, m, m)
-        h = s[:, None] / (s[:, None] ** 2 + 2.0 * self.wheel_damping_ratio * w * s[:, None] + w**2)
-        return (h @ self._pair_products).reshape(s.size, m, m)
+        w = 2.0 * np.pi * self.wheel_freq_hz
+        upper = modal_sum_products(w, self.wheel_damping_ratio, self._pair_upper, s)
+        return upper[:, self._pair_gather].reshape(s.size, m, m)
 
     def spring_mobility_at(self, s) -> np.ndarray:
         """Return ``Y^c = diag(s / k_H)`` on the normal DOFs (thesis eqs 6.23, 7.22-7.23)."""
@@ -181,9 +181,11 @@ class SquealLoop:
     def mobility_at(self, s) -> np.ndarray:
         """Return the total mobility at complex ``s`` [rad/s]; the rail frozen at ``j |Im s|``."""
         s = np.atleast_1d(np.asarray(s, dtype=complex))
-        y = self.wheel_mobility_at(s) + self.spring_mobility_at(s)
+        y = self.wheel_mobility_at(s)
+        n = normal_indices(self.n_contacts)
+        y[:, n, n] += s[:, None] / self.contact_stiffness_n_per_m  # Y^c, as spring_mobility_at
         if self.rail is not None:
-            y = y + self.rail_mobility(np.abs(s.imag) / (2.0 * np.pi))
+            y += self.rail_mobility(np.abs(s.imag) / (2.0 * np.pi))
         return y
 
     def mobility(self, freq_hz) -> np.ndarray:

@@ -38,6 +38,7 @@ import numpy as np
 import scipy.linalg
 
 from loopsqueal.loop.statespace import closed_loop_state_matrix
+from loopsqueal.stability._modal_poles import rigid_mode_index
 from loopsqueal.stability._unstable_search import recover_unstable_poles
 from loopsqueal.validation import require_choice
 
@@ -116,41 +117,13 @@ def _keep_upper(lam, vec, n_modes, omega):
     return lam, dominant_modes(vec, n_modes, omega)
 
 
-def _rigid_mode_index(loop, lam):
-    """Dominant wheel mode of each pole from the low-rank structure of the rigid-rail loop.
-
-    The reduced closed loop is ``(D(s) + V M(s)) v = 0`` with ``D = diag(s^2 + 2 zeta w s + w^2)``,
-    ``V = [Phi_t^T, Phi_n^T]`` and ``M(s) = [-s K1 Phi_t + K2c K_H Phi_n; K_H Phi_n]`` (rank 4 n_c), so
-    ``v = -D^-1 V c`` with ``c`` the null vector of the small matrix ``I + M D^-1 V``.
-    """
-    phi = loop.wheel_contact_shapes.T
-    n_c = loop.n_contacts
-    t = [4 * c + i for c in range(n_c) for i in (0, 1, 3)]
-    nn = [4 * c + 2 for c in range(n_c)]
-    pt, pn = phi[t], phi[nn]
-    kh = np.diag(loop.contact_stiffness_n_per_m)
-    w = 2.0 * np.pi * loop.wheel_freq_hz
-    z = loop.wheel_damping_ratio
-    v_mat = np.hstack([pt.T, pn.T])  # (n, 4 n_c)
-    m_static = np.vstack([loop.k2c @ kh @ pn, kh @ pn])  # (4 n_c, n)
-    m_rate = np.vstack([-loop.k1 @ pt, np.zeros_like(pn)])
-    modes = np.empty(lam.size, dtype=int)
-    for i, s in enumerate(lam):
-        d = s**2 + 2.0 * z * w * s + w**2
-        small = np.eye(4 * n_c) + (m_static + s * m_rate) @ (v_mat / d[:, None])
-        c = np.linalg.svd(small)[2][-1].conj()
-        v = (v_mat @ c) / d
-        modes[i] = int(np.argmax((abs(s) ** 2 + w**2) * np.abs(v) ** 2))
-    return modes
-
-
 def _rigid(loop):
     lam = scipy.linalg.eigvals(closed_loop_state_matrix(loop), check_finite=False, overwrite_a=True)
     keep = lam.imag >= -1e-9 * np.maximum(np.abs(lam), 1.0)
     lam = lam[keep]
     lam = lam[np.argsort(lam.imag)]
     lam = np.where(np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0), lam.real + 0j, lam)
-    return ClosedLoopPoles(lam, _rigid_mode_index(loop, lam), "statespace")
+    return ClosedLoopPoles(lam, rigid_mode_index(loop, lam), "statespace")
 
 
 def _bins(loop, n_bins):

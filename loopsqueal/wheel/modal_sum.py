@@ -13,7 +13,7 @@ import numpy as np
 
 from loopsqueal.validation import InputError, require_array
 
-__all__ = ["complex_frequency", "modal_mobility"]
+__all__ = ["complex_frequency", "modal_mobility", "modal_sum_products"]
 
 
 def complex_frequency(freq_hz=None, s=None) -> np.ndarray:
@@ -61,13 +61,52 @@ def modal_mobility(omega_rad_s, damping_ratio, shapes_out, shapes_in, s) -> np.n
     pi = np.asarray(shapes_in, dtype=float)
     s = np.asarray(s, dtype=complex)
     n_out, n_in = po.shape[1], pi.shape[1]
-    h_re, h_im = _modal_factors(w, z, s)
     outer = (po[:, :, None] * pi[:, None, :]).reshape(po.shape[0], n_out * n_in)
-    # real matrix products on the real and imaginary parts: half the work of a complex product
-    out = np.empty((s.shape[0], n_out * n_in), dtype=complex)
-    out.real = h_re @ outer
-    out.imag = h_im @ outer
-    return out.reshape(s.shape[0], n_out, n_in)
+    return modal_sum_products(w, z, outer, s).reshape(s.shape[0], n_out, n_in)
+
+
+def modal_sum_products(omega_rad_s, damping_ratio, products, s) -> np.ndarray:
+    """Return ``sum_n h_n(s) products[n]`` with ``h_n = s / (w_n^2 + s^2 + 2 zeta_n w_n s)``.
+
+    The modal sum of thesis eqs 6.20 and 7.7 as one matrix product (frequencies x modes) @
+    (modes x columns), done as two real products on the real and imaginary parts of ``h`` (half the
+    work of a complex product). :func:`modal_mobility` passes the outer products of the shapes;
+    callers that evaluate the same shapes often pass them precomputed (and only the distinct
+    columns of a symmetric mobility).
+
+    Parameters
+    ----------
+    omega_rad_s : ndarray, shape (n_modes,)
+        Natural circular frequencies [rad/s].
+    damping_ratio : ndarray, shape (n_modes,)
+        Modal damping ratios [-].
+    products : ndarray, shape (n_modes, p)
+        Real per-mode columns, e.g. ``phi_out,i phi_in,k`` of mass-normalised shapes [m^2/kg and
+        mixed units].
+    s : ndarray, shape (n_freq,)
+        Complex frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, p), complex
+    """
+    s = np.asarray(s, dtype=complex)
+    w = np.asarray(omega_rad_s, dtype=float)
+    z = np.asarray(damping_ratio, dtype=float)
+    out = np.empty((s.shape[0], products.shape[1]), dtype=complex)
+    # blocks of frequencies keep the (block x modes) temporaries in cache: the factors are a few
+    # elementwise passes each, memory-bound on the whole grid at once
+    step = max(1, _BLOCK_ELEMENTS // max(w.size, 1))
+    for start in range(0, s.shape[0], step):
+        part = slice(start, start + step)
+        h_re, h_im = _modal_factors(w, z, s[part])
+        out.real[part] = h_re @ products
+        out.imag[part] = h_im @ products
+    return out
+
+
+#: Elements (frequencies x modes) of one block of :func:`modal_sum_products` (~0.5 MB per temporary).
+_BLOCK_ELEMENTS = 65536
 
 
 def _modal_factors(w: np.ndarray, z: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -75,7 +114,9 @@ def _modal_factors(w: np.ndarray, z: np.ndarray, s: np.ndarray) -> tuple[np.ndar
 
     On the imaginary axis (``s = j omega``, the frequency-response case) the factor is formed in real
     arithmetic, ``omega (b + j a) / (a^2 + b^2)`` with ``a = w_n^2 - omega^2`` and ``b = 2 zeta_n w_n omega``,
-    which is exact algebra and about twice as fast as complex division.
+    which is exact algebra and about twice as fast as complex division. (Dividing by ``j omega`` first,
+    ``1 / (2 zeta_n w_n + j (omega - w_n^2 / omega))``, saves two passes but loses a factor ~4 in
+    accuracy at the resonances: not used.)
     """
     if np.all(s.real == 0.0):
         om = s.imag

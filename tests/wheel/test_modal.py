@@ -332,3 +332,35 @@ def test_response_object_holds_the_mobility_and_plots(tmp_path):
     path = tmp_path / "wheel.png"
     r.plot(path)
     assert path.read_bytes()[:4] == b"\x89PNG"
+
+
+# ---------------------------------------------------------------------------- fast modal sum
+@pytest.mark.parametrize("axis", ["imaginary", "off-axis"])
+def test_blocked_modal_sum_equals_mode_by_mode_extended_precision_sum(axis):
+    """The fast modal sum (frequency blocks, real arithmetic on the imaginary axis) against a second
+    method written here: eq. 6.20 summed mode by mode in complex division in extended precision
+    (numpy longdouble).
+
+    The grid spans several blocks and includes ``omega = 0`` (mobility exactly 0), negative
+    frequencies and the resonances. 5e-12 relative to the largest entry: double rounding of the
+    resonant denominators ``w_n^2 - omega^2`` (measured 3.3e-13 on the axis, 1.9e-12 off it, where
+    ``s = -30 + j omega`` puts the roundings of ``w_n^2 + s^2`` against a larger ``|h|``).
+    """
+    from loopsqueal.wheel.modal_sum import modal_sum_products
+
+    wheel = random_wheel(600, seed=4)
+    w, z = wheel.omega_rad_s, wheel.damping_ratio
+    phi = wheel.contact_shapes(TWO_POINTS)
+    products = (phi[:, :, None] * phi[:, None, :]).reshape(phi.shape[0], -1)
+    om = np.concatenate([[0.0], np.linspace(-2.0 * w.max(), 2.0 * w.max(), 401), w[::7]])
+    s = 1j * om if axis == "imaginary" else -30.0 + 1j * om
+    sl, wl, zl = s.astype(np.clongdouble), w.astype(np.longdouble), z.astype(np.longdouble)
+    ref = np.zeros((s.size, products.shape[1]), dtype=np.clongdouble)
+    for n in range(w.size):
+        h = sl / (wl[n] ** 2 + sl**2 + 2 * zl[n] * wl[n] * sl)
+        ref += h[:, None] * products[n].astype(np.longdouble)
+    got = modal_sum_products(w, z, products, s)
+    diff = np.abs(got[1:].astype(np.clongdouble) - ref[1:]).max(axis=1)
+    assert float(np.max(diff / np.abs(ref[1:]).max(axis=1))) < 5e-12  # rounding (see docstring)
+    if axis == "imaginary":
+        assert np.all(got[0] == 0.0)  # s = 0: no velocity
