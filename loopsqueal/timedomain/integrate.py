@@ -50,6 +50,17 @@ def _block_diag(blocks: np.ndarray) -> np.ndarray:
     return out
 
 
+def _progress_bar(n_steps: int, dt_s: float, enabled):
+    import sys
+
+    from tqdm import tqdm
+
+    show = sys.stderr.isatty() if enabled is None else bool(enabled)
+    return tqdm(
+        total=n_steps, unit="step", desc=f"simulating {n_steps * dt_s:.3g} s", disable=not show, leave=False
+    )
+
+
 @dataclass(frozen=True)
 class DiscreteLoop:
     """Exact discretisation of the plant closed on ``J0`` (see module docstring)."""
@@ -123,6 +134,7 @@ def integrate_loop(
     jacobian_every: int = 1,
     newton_tol: float = 1e-7,
     max_newton: int = 8,
+    progress=None,
 ) -> RawHistory:
     """Integrate ``n_steps`` steps from state ``x0`` with the contact ``law`` (see module docstring).
 
@@ -132,7 +144,8 @@ def integrate_loop(
     relative to the law's :meth:`output_scale` (the rolling speed, the static approach); a step whose
     linearly implicit prediction misses it is corrected by up to ``max_newton`` Newton iterations.
     The steps that needed them, and those that did not converge, are counted in
-    :attr:`RawHistory.newton`.
+    :attr:`RawHistory.newton`. ``progress`` shows a tqdm bar of simulated time (None: when standard
+    error is a terminal).
 
     Raises
     ------
@@ -189,7 +202,11 @@ def integrate_loop(
     step = 0
     record(0)
     k_rec = 1
+    bar = _progress_bar(n_steps, disc.dt_s, progress)
+    every = max(n_steps // 200, 1)
     for step in range(1, n_steps + 1):
+        if step % every == 0:
+            bar.update(every)
         if linear:
             x = disc.phi @ x
             y = disc.c_cl @ x
@@ -228,6 +245,7 @@ def integrate_loop(
                 raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
             record(k_rec)
             k_rec += 1
+    bar.close()
     y_out = y_rec[:k_rec].reshape(k_rec, n_c, 4)
     u_out = u_rec[:k_rec].reshape(k_rec, n_c, 4)
     load = np.array([law.normal_load(yk) for yk in y_out])

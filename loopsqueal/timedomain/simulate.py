@@ -206,6 +206,7 @@ def simulate(
     jacobian_every: int = 1,
     hold_shift: float = 0.0,
     newton_tol: float = 1e-5,
+    progress=None,
 ) -> SimulationResult:
     """Integrate ``setup`` for ``duration_s`` [s] and analyse the histories.
 
@@ -229,6 +230,8 @@ def simulate(
     newton_tol : float
         Tolerance of the implicit end-of-step equation, relative to the rolling speed and the static
         approach (:func:`~.integrate.integrate_loop`).
+    progress : bool or None
+        Show a progress bar of the integration (None: when standard error is a terminal).
     """
     duration = require_positive("duration_s", duration_s)
     amp = require_positive("disturbance_m_s", disturbance_m_s)
@@ -258,6 +261,7 @@ def simulate(
         record_every=record_every,
         jacobian_every=jacobian_every,
         newton_tol=newton_tol,
+        progress=progress,
     )
     vs = raw.outputs[:, :, :3]
     u_flat = raw.forces.reshape(raw.time_s.size, -1)
