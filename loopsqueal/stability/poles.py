@@ -4,7 +4,10 @@ The poles are the roots ``s`` of ``det(I - Q(s)) = 0`` -- equivalently the eigen
 closed-loop state matrix of :mod:`loopsqueal.loop.statespace`, built from the same relations
 (thesis 6.1-6.2, 7.1). The wheel and the contact springs are exact at complex ``s``.
 
-* Rigid rail: the eigenvalues of the reduced ``2 n`` state matrix, exact (method ``"statespace"``).
+* Rigid rail: the eigenvalues of the reduced ``2 n`` state matrix, exact (method ``"statespace"``),
+  found by simultaneous (Aberth) iteration on ``det D(s) det S(s)``, the uncoupled wheel times a small
+  ``4 n_c`` matrix (:mod:`._modal_poles`), checked against the traces of the state matrix, with an
+  eigen-solve of the state matrix as the fallback (real poles, clusters, no convergence).
 * State-space rail (``rail_statespace``): the eigenvalues of the ``control.interconnect`` closed loop,
   exact (method ``"statespace-rail"``).
 * Rail given as a mobility (known on the imaginary axis only): the rail is **frozen** at
@@ -38,7 +41,7 @@ import numpy as np
 import scipy.linalg
 
 from loopsqueal.loop.statespace import closed_loop_state_matrix
-from loopsqueal.stability._modal_poles import rigid_mode_index
+from loopsqueal.stability._modal_poles import rigid_mode_index, rigid_poles
 from loopsqueal.stability._unstable_search import recover_unstable_poles
 from loopsqueal.validation import require_choice
 
@@ -117,12 +120,16 @@ def _keep_upper(lam, vec, n_modes, omega):
     return lam, dominant_modes(vec, n_modes, omega)
 
 
-def _rigid(loop):
-    lam = scipy.linalg.eigvals(closed_loop_state_matrix(loop), check_finite=False, overwrite_a=True)
-    keep = lam.imag >= -1e-9 * np.maximum(np.abs(lam), 1.0)
-    lam = lam[keep]
-    lam = lam[np.argsort(lam.imag)]
-    lam = np.where(np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0), lam.real + 0j, lam)
+def _rigid(loop, structured: bool = True):
+    """Rigid-rail poles: Aberth iteration on the low-rank form (``O(n^2)``, :mod:`._modal_poles`),
+    falling back to (or, ``structured=False``, directly) the eigenvalues of the ``2 n`` state matrix."""
+    lam = rigid_poles(loop) if structured else None
+    if lam is None:
+        lam = scipy.linalg.eigvals(closed_loop_state_matrix(loop), check_finite=False, overwrite_a=True)
+        keep = lam.imag >= -1e-9 * np.maximum(np.abs(lam), 1.0)
+        lam = lam[keep]
+        lam = lam[np.argsort(lam.imag)]
+        lam = np.where(np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0), lam.real + 0j, lam)
     return ClosedLoopPoles(lam, rigid_mode_index(loop, lam), "statespace")
 
 
