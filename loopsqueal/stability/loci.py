@@ -13,6 +13,7 @@ both ends of their grid interval, which cannot reach +1, are interpolated).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import permutations
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -30,6 +31,11 @@ def track_eigenvalues(eigenvalues) -> np.ndarray:
     one-to-one match, or is ambiguous (a second candidate within 3 times the nearest distance), the
     step is matched by the Hungarian algorithm on the distance to the linear extrapolation of the
     loci and to their last values.
+
+    The matches are found as maps between LAPACK's raw orderings of neighbouring steps (a matching
+    does not depend on how the loci are numbered), so the ambiguous steps are solved in batches --
+    every step whose previous step is already matched at once, by enumerating the ``m!``
+    assignments for ``m <= 5`` -- and the loci follow by a parallel prefix composition of the maps.
     """
     ev = np.array(eigenvalues, dtype=complex)
     n, m = ev.shape
@@ -41,18 +47,52 @@ def track_eigenvalues(eigenvalues) -> np.ndarray:
     ambiguous = np.any(part[:, :, 1] < 3.0 * part[:, :, 0], axis=1)
     one_to_one = np.all(np.sort(local, axis=1) == np.arange(m), axis=1)
     special = ambiguous | ~one_to_one
+    step_map = local  # step_map[k, j]: raw index at k+1 of raw j at k
+    todo = np.flatnonzero(special)
+    known = ~special
+    while todo.size:
+        ready = todo[(todo == 0) | known[np.maximum(todo - 1, 0)]]
+        step_map[ready] = _assign_steps(ev, step_map, ready)
+        known[ready] = True
+        todo = todo[~known[todo]]
+    # cum[k] = step_map[k-1] o ... o step_map[0], by doubling (Hillis-Steele inclusive scan)
     cum = np.empty((n, m), dtype=int)
     cum[0] = np.arange(m)
-    for k in range(n - 1):
-        if not special[k]:
-            cum[k + 1] = local[k][cum[k]]
-            continue
-        prev = ev[k][cum[k]]
-        pred = 2.0 * prev - ev[k - 1][cum[k - 1]] if k >= 1 else prev
-        cost = np.abs(ev[k + 1][None, :] - pred[:, None]) + np.abs(ev[k + 1][None, :] - prev[:, None])
-        rows, cols = linear_sum_assignment(cost)
-        cum[k + 1] = cols[np.argsort(rows)]
+    cum[1:] = step_map
+    shift = 1
+    while shift < n - 1:
+        cum[1 + shift :] = np.take_along_axis(cum[1 + shift :], cum[1 : n - shift], axis=1)
+        shift *= 2
     return np.take_along_axis(ev, cum, axis=1)
+
+
+def _assign_steps(ev, step_map, steps) -> np.ndarray:
+    """Least-cost matches of the steps ``k -> k+1`` in ``steps`` (their previous maps known).
+
+    Cost of matching raw ``j`` at ``k`` to raw ``i`` at ``k+1``: distance to the linear extrapolation
+    ``2 ev[k, j] - ev[k-1, pred(j)]`` plus distance to ``ev[k, j]`` (``pred = step_map[k-1]^-1``; no
+    extrapolation at the first step). Returns the maps, shape (len(steps), m).
+    """
+    m = ev.shape[1]
+    prev = ev[steps]  # (K, m) raw order at k
+    before = np.empty_like(prev)
+    first = steps == 0
+    inner = steps[~first]
+    inv = np.argsort(step_map[inner - 1], axis=1)  # raw at k -> raw at k-1
+    before[~first] = np.take_along_axis(ev[inner - 1], inv, axis=1)
+    before[first] = prev[first]
+    pred = 2.0 * prev - before
+    new = ev[steps + 1]
+    cost = np.abs(new[:, None, :] - pred[:, :, None]) + np.abs(new[:, None, :] - prev[:, :, None])
+    if m <= 5:
+        perms = np.array(list(permutations(range(m))))  # (m!, m), lexicographic
+        total = cost[:, np.arange(m)[None, :], perms].sum(axis=2)  # (K, m!)
+        return perms[np.argmin(total, axis=1)]
+    out = np.empty((steps.size, m), dtype=int)
+    for q in range(steps.size):
+        rows, cols = linear_sum_assignment(cost[q])
+        out[q] = cols[np.argsort(rows)]
+    return out
 
 
 @dataclass(frozen=True)
