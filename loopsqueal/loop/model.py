@@ -62,6 +62,7 @@ class SquealLoop:
     _pair_products: np.ndarray = field(init=False, repr=False, compare=False)
     _pair_upper: np.ndarray = field(init=False, repr=False, compare=False)
     _pair_gather: np.ndarray = field(init=False, repr=False, compare=False)
+    _held: tuple = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         f = require_array("wheel_freq_hz", self.wheel_freq_hz, ndim=1, positive=True)
@@ -132,6 +133,23 @@ class SquealLoop:
     def contact_stiffness_n_per_m(self) -> np.ndarray:
         """Contact stiffnesses k_H [N/m], shape (n_c,)."""
         return np.array([c.contact_stiffness_n_per_m for c in self.contacts])
+
+    def spring_held_modes(self):
+        """Return ``(lam, vec)``, the eigen-decomposition of ``Omega^2 + Phi_n^T K_H Phi_n`` (computed once).
+
+        The wheel held on its contact springs over a rigid rail, without friction: ``lam`` [rad^2/s^2]
+        ascending, ``vec`` (n_modes, n_modes) orthonormal. Used by the mode-aware grid and as the
+        starts of the rigid-rail pole iteration.
+        """
+        if self._held is None:
+            w = 2.0 * np.pi * self.wheel_freq_hz
+            phi_n = self.wheel_contact_shapes[:, normal_indices(self.n_contacts)]  # (n_modes, n_c)
+            k = np.diag(w**2) + phi_n @ np.diag(self.contact_stiffness_n_per_m) @ phi_n.T
+            lam, vec = np.linalg.eigh(k)
+            lam.flags.writeable = False
+            vec.flags.writeable = False
+            object.__setattr__(self, "_held", (lam, vec))
+        return self._held
 
     # ----------------------------------------------------------------- variants
     def with_friction_gain(self, gain: float) -> SquealLoop:

@@ -124,8 +124,9 @@ def rigid_poles(loop, *, max_iter: int = 80, tol: float = 1e-14):
     iterated and their conjugates enter the Aberth-Ehrlich correction
     ``x_i -= N_i / (1 - N_i sum_{j != i} 1 / (x_i - x_j))`` (``N = p / p'``; sum over all roots and
     their conjugates). ``p'/p = sum_k d_k'/d_k + tr(S^-1 S')`` costs ``O(n r^2)`` per root instead of
-    the ``O(n^3)`` of an eigen-solve. Starts: the wheel held on its contact springs (eigenvalues of
-    the symmetric part ``Omega^2 + Phi_n^T K_H Phi_n``, damped by the diagonal of ``C``).
+    the ``O(n^3)`` of an eigen-solve. Starts: the quadratic Rayleigh quotients of the wheel modes held
+    on the contact springs (eigenvectors ``u`` of ``Omega^2 + Phi_n^T K_H Phi_n``), the roots of
+    ``s^2 - s u^T C u + u^T K u = 0``.
 
     Returns None -- the caller then eigen-solves the state matrix -- unless every root converged
     (``|step| <= tol |x|``), all lie clearly off the real axis (no real poles), are distinct, and the
@@ -141,11 +142,13 @@ def rigid_poles(loop, *, max_iter: int = 80, tol: float = 1e-14):
     c_mat = pt.T @ loop.k1 @ pt
     c_mat[np.diag_indices(n)] -= lr.damping
     k_low = pt.T @ loop.k2c @ kh @ pn + pn.T @ kh @ pn
-    lam0, vec0 = np.linalg.eigh(np.diag(lr.omega**2) + pn.T @ kh @ pn)
+    lam0, vec0 = loop.spring_held_modes()
     if np.any(lam0 <= 0.0):
         return None
-    c_proj = np.einsum("ij,ij->j", vec0, c_mat @ vec0)
-    x = 0.5 * c_proj + 1j * np.sqrt(lam0)
+    # quadratic Rayleigh quotient of each held mode u: s^2 - s u^T C u + u^T K u = 0
+    c_u = np.einsum("ij,ij->j", vec0, c_mat @ vec0)
+    k_u = lam0 + np.einsum("ij,ij->j", vec0, (pt.T @ (loop.k2c @ (kh @ (pn @ vec0)))))
+    x = 0.5 * c_u + 1j * np.sqrt(np.abs(k_u - 0.25 * c_u**2))
     # distinct starts (degenerate wheel pairs give equal held frequencies)
     x = x * (1.0 + 1e-7j * (np.arange(n) % 5 - 2))
     active = np.ones(n, dtype=bool)

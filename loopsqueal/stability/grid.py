@@ -30,10 +30,7 @@ def loop_resonances(loop):
     """
     w = 2.0 * np.pi * loop.wheel_freq_hz
     z = loop.wheel_damping_ratio
-    n = np.array([4 * c + 2 for c in range(loop.n_contacts)])
-    phi_n = loop.wheel_contact_shapes[:, n]  # (n_modes, n_c)
-    k = np.diag(w**2) + phi_n @ np.diag(loop.contact_stiffness_n_per_m) @ phi_n.T
-    lam, vec = np.linalg.eigh(k)
+    lam, vec = loop.spring_held_modes()
     w_held = np.sqrt(np.maximum(lam, 0.0))
     c_proj = np.einsum("ij,i,ij->j", vec, 2.0 * z * w, vec)
     with np.errstate(divide="ignore", invalid="ignore"):
