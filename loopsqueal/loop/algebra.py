@@ -131,11 +131,20 @@ def open_loop_matrices(mobility, k1, k2c_vectors):
     k2c = k2c_matrix(k2c_vectors)
     if k2c.shape[1] != n_c:
         raise InputError(f"k2c_vectors has {k2c.shape[1]} rows: expected one per contact ({n_c})")
-    b = -np.linalg.solve(y_nn, y_nt)
+    b = -_solve_normal(y_nn, y_nt)
     e = y_tt + y_tn @ b
     k2 = k2c @ b
     q = k1 @ e + k2
     return e, k2, q
+
+
+def _solve_normal(y_nn, y_nt):
+    """``Y_nn^-1 Y_nt``; for one contact a division (``Y_nn`` is 1 x 1, no LU per frequency)."""
+    if y_nn.shape[-1] == 1:
+        if np.any(y_nn == 0.0):
+            raise np.linalg.LinAlgError("Singular matrix")  # as numpy.linalg.solve would
+        return y_nt / y_nn
+    return np.linalg.solve(y_nn, y_nt)
 
 
 def closed_loop_matrix(open_loop) -> np.ndarray:
