@@ -84,8 +84,17 @@ class RailGroups:
         n_c = len(self.rail_ids)
         offsets = require_array("offsets_m", offsets_m, shape=(n_c, 3))
         angles = require_array("angles_rad", angles_rad, shape=(n_c,))
+        groups = list(self.groups.values())
+        if len(groups) > 1 and np.all(offsets[:, 0] == offsets[0, 0]):
+            # every contact at one position along the rail: one track call gives every block (the
+            # track evaluated once, at distance 0, instead of once per rail); cross-rail blocks zeroed
+            out = np.array(self.track.contact_mobility(freq_hz, offsets, angles), dtype=complex)
+            rail_of = np.array([self.rail_ids.index(r) for r in self.rail_ids])  # a label per rail
+            rail = np.repeat(rail_of, 4)
+            out[:, rail[:, None] != rail[None, :]] = 0.0
+            return out
         out = None
-        for idx in self.groups.values():
+        for idx in groups:
             y = np.asarray(self.track.contact_mobility(freq_hz, offsets[idx], angles[idx]))
             if out is None:
                 out = np.zeros((y.shape[0], 4 * n_c, 4 * n_c), dtype=complex)

@@ -47,6 +47,27 @@ def test_blocks_equal_the_single_rail_contact_mobility(track, rail_ids):
                 assert np.all(y[:, b[i], b[j]] == 0.0)  # eq. 7.9: no cross-rail mobility at all
 
 
+@pytest.mark.parametrize("rail_ids", [("a", "b", "a"), ("running", "check", "check"), ("x", "y", "z")])
+def test_contacts_at_one_rail_position_take_one_track_call_with_the_same_blocks(track, rail_ids):
+    """All contacts at the same x (the Sprinter tread and flange-back contacts): one track call for
+    every rail; each rail's block equals Track.contact_mobility of its own contacts (second method,
+    one call per rail) bit for bit -- the same distance-0 track solution and the same transformations --
+    and the cross-rail blocks are exactly zero (eq. 7.9)."""
+    offsets = np.array([[0.0, 0.0, 0.0], [0.0, 0.036, 0.014], [0.0, -0.01, 0.003]])
+    angles = np.array([0.0, np.deg2rad(80.0), np.deg2rad(-2.8)])
+    y = RailGroups(track, rail_ids).contact_mobility(FREQ_HZ, offsets, angles)
+    b = _blocks(3)
+    for rail in set(rail_ids):
+        idx = [i for i, r in enumerate(rail_ids) if r == rail]
+        ref = track.contact_mobility(FREQ_HZ, offsets[idx], angles[idx])
+        got = np.concatenate([np.concatenate([y[:, b[i], b[j]] for j in idx], axis=2) for i in idx], axis=1)
+        np.testing.assert_array_equal(got, ref)
+    for i in range(3):
+        for j in range(3):
+            if rail_ids[i] != rail_ids[j]:
+                assert np.all(y[:, b[i], b[j]] == 0.0)
+
+
 def test_cross_terms_on_one_rail_are_not_zero(track):
     """Guard that the block test can fail: on ONE rail the two Sprinter points are coupled."""
     offsets = np.array([[0.0, 0.0, 0.0], [0.0, 0.036, 0.014]])
