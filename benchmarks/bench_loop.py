@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -58,14 +59,15 @@ def _time(fn, repeat=5, clock=time.perf_counter):
 
 def bench_case(n_contacts: int) -> None:
     loop = wheel_200(n_contacts)
-    t_grid, grid = _time(lambda: mode_aware_grid(loop))
+    # each timed call gets a fresh copy: the loop caches its spring-held modes (grid, pole starts)
+    t_grid, grid = _time(lambda: mode_aware_grid(replace(loop)))
     t_q, _ = _time(lambda: loop.open_loop(grid))
-    t_nyq, nyq = _time(lambda: generalized_nyquist_response(loop, warn=False))
-    t_max, _ = _time(lambda: max_eigenvalue_response(loop))
-    t_loci, _ = _time(lambda: characteristic_loci_response(loop))
-    t_poles, poles = _time(lambda: closed_loop_poles_response(loop))
-    t_all, _ = _time(lambda: analyse_loop(loop))
-    c_all, _ = _time(lambda: analyse_loop(loop), clock=time.process_time)
+    t_nyq, nyq = _time(lambda: generalized_nyquist_response(replace(loop), warn=False))
+    t_max, _ = _time(lambda: max_eigenvalue_response(replace(loop)))
+    t_loci, _ = _time(lambda: characteristic_loci_response(replace(loop)))
+    t_poles, poles = _time(lambda: closed_loop_poles_response(replace(loop)))
+    t_all, _ = _time(lambda: analyse_loop(replace(loop)))
+    c_all, _ = _time(lambda: analyse_loop(replace(loop)), clock=time.process_time)
     total = t_grid + t_nyq + t_max + t_loci + t_poles
     print(
         f"{n_contacts} contact(s), 200 modes, {grid.size} grid points "
@@ -84,8 +86,6 @@ def bench_case(n_contacts: int) -> None:
 
 def bench_track(n_contacts: int) -> None:
     """The same wheel on the bundled UIC60 ballasted track (frozen-rail poles)."""
-    from dataclasses import replace
-
     from loopsqueal.loop import RailAtContacts
     from loopsqueal.rail import load_track
 
