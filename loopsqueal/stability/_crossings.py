@@ -60,10 +60,13 @@ def refine_crossings(f, lam, idx, pick, *, jump_tolerance=1e-6, max_iter=50, xto
         xk = np.where((xk <= a[k]) | (xk >= b[k]), 0.5 * (a[k] + b[k]), xk)
         vk = pick(xk, k)
         gk = vk.imag
-        x[k] = xk
         if val is None:
             val = np.zeros(idx.size, dtype=complex)
-        val[k] = vk
+            best = np.full(idx.size, np.inf)
+        # keep each bracket's evaluated point nearest the real axis: with Illinois the last iterate can
+        # be the stale side of a steep crossing (|Im| ~ slope * xtol * f), not the root
+        better = np.abs(gk) <= best[k]
+        x[k[better]], val[k[better]], best[k[better]] = xk[better], vk[better], np.abs(gk[better])
         left = np.sign(gk) == np.sign(ga[k])
         # Illinois: halve the stale end's value when the same side is kept twice
         kl, kr = k[left], k[~left]
