@@ -12,7 +12,7 @@ validated by ``load_case`` (or taken from the case dictionary a study drew, ``ra
 * A mix is refused (a linear law cannot lose contact while the other saturates).
 
 A track is replaced by its rational fit at the rail contact points
-(:func:`loopsqueal.rail.rational.fit_track_contact_mobility`) over the fit band. Contacts on separate
+(:func:`loopsqueal.rail.rational_track.fit_track_contact_mobility`) over the fit band. Contacts on separate
 rails (``rail_id``, thesis eq. 7.9) are fitted as one block-diagonal mobility
 (:class:`~loopsqueal.loop.rail_groups.RailGroups`) with common poles.
 """
@@ -154,7 +154,7 @@ def setup_from_case(
     band = default_fit_band_hz(loop, case.band_hz) if fit_band_hz is None else tuple(fit_band_hz)
     rail_model = None
     if not loop.rail_is_rigid:
-        from loopsqueal.rail.rational import fit_track_contact_mobility
+        from loopsqueal.rail.rational_track import fit_track_contact_mobility
 
         offsets = np.array([c.rail_offset_m for c in loop.contacts])
         angles = np.array([c.angle_rad for c in loop.contacts])

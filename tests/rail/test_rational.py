@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from loopsqueal.rail import load_track
-from loopsqueal.rail.rational import fit_rational_mobility, fit_track_contact_mobility
+from loopsqueal.rail.rational import fit_rational_mobility
+from loopsqueal.rail.rational_track import fit_track_contact_mobility
 from loopsqueal.validation import InputError
 
 BAND = (200.0, 6000.0)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from loopsqueal.loop import load_case
-from loopsqueal.rail.rational import fit_track_contact_mobility
+from loopsqueal.rail.rational_track import fit_track_contact_mobility
 from loopsqueal.stability import closed_loop_poles_response
 from loopsqueal.timedomain import setup_from_case, setup_from_loop, simulate
 from loopsqueal.timedomain.integrate import discretise_loop, integrate_loop
