@@ -26,10 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from loopsqueal.contact.creep_force import ContactPatch, FastsimCreepForce
+from loopsqueal.contact.creep_force import FastsimCreepForce
 from loopsqueal.contact.hertz import hertz_contact, hertz_semi_axes, shear_modulus
 from loopsqueal.contact.kalker import kalker_coefficients
-from loopsqueal.timedomain.friction_surface import DEFAULT_NODES, FastsimSurface
+from loopsqueal.timedomain.friction_surface import DEFAULT_NODES, FastsimSurface, patch_at_load
 from loopsqueal.validation import InputError, require_array, require_positive
 
 __all__ = ["LinearContactLaw", "NonlinearContactLaw", "FrictionLawSpec"]
@@ -231,17 +231,7 @@ class NonlinearContactLaw:
             if self._surfaces[c] is not None:
                 out[sel] = self._surfaces[c].mu(gamma[sel], load[sel])
                 continue
-            scale = np.cbrt(load[sel])
-            cf = self._coef[c]
-            patch = ContactPatch(
-                semi_axis_long_m=self._a1[c] * scale,
-                semi_axis_lat_m=self._b1[c] * scale,
-                normal_load_n=load[sel],
-                shear_modulus_pa=self._g[c],
-                coefficients=type(cf)(
-                    *(np.full(int(sel.sum()), float(v)) for v in (cf.c11, cf.c22, cf.c23, cf.c33))
-                ),
-            )
+            patch = patch_at_load(self._a1[c], self._b1[c], self._g[c], self._coef[c], load[sel])
             out[sel] = np.atleast_2d(self.specs[c].model.mu(gamma[sel], patch))
         return out
 

@@ -65,10 +65,26 @@ from loopsqueal.contact.fastsim import fastsim
 from loopsqueal.contact.kalker import KalkerCoefficients
 from loopsqueal.validation import InputError, require_array, require_positive
 
-__all__ = ["FastsimSurface", "DEFAULT_NODES"]
+__all__ = ["FastsimSurface", "DEFAULT_NODES", "patch_at_load"]
 
 DEFAULT_NODES = 61
 _CHUNK = 4000  # FASTSIM states per call while tabulating (memory ~ chunk x grid x 8 B per array)
+
+
+def patch_at_load(semi_axis_long_m, semi_axis_lat_m, shear_modulus_pa, coefficients, load_n) -> ContactPatch:
+    """The Hertz patch of states at loads ``load_n`` (k,) [N]: semi-axes ``a1, b1`` [m] of the 1 N patch
+    scaled by ``N^(1/3)``, the shear modulus [Pa] and Kalker's (scalar) coefficients repeated per state."""
+    load = np.asarray(load_n, float)
+    s = np.cbrt(load)
+    return ContactPatch(
+        semi_axis_long_m=semi_axis_long_m * s,
+        semi_axis_lat_m=semi_axis_lat_m * s,
+        normal_load_n=load,
+        shear_modulus_pa=shear_modulus_pa,
+        coefficients=KalkerCoefficients(
+            *(np.full(load.size, float(getattr(coefficients, c))) for c in ("c11", "c22", "c23", "c33"))
+        ),
+    )
 
 
 @dataclass(frozen=True)
@@ -215,6 +231,7 @@ class FastsimSurface:
             model.n_long, model.n_lat, model.pressure,
             int(nodes), float(origin_spacing), float(span),
         )  # fmt: skip
+        self._span = float(span)
         self._lim = np.array([gr.xi(1.0) for gr in self.grids])
         self._q_scale = np.array([gr.scale for gr in self.grids])
         self._q_beta = np.array([gr.beta for gr in self.grids])
@@ -278,17 +295,7 @@ class FastsimSurface:
         """The same through FASTSIM itself (the reference the surface is checked against)."""
         gamma = np.atleast_2d(np.asarray(creepage, float))
         load = np.broadcast_to(np.asarray(load_n, float), gamma.shape[:1])
-        s = np.cbrt(load)
-        k = gamma.shape[0]
-        patch = ContactPatch(
-            semi_axis_long_m=self.a1 * s,
-            semi_axis_lat_m=self.b1 * s,
-            normal_load_n=load,
-            shear_modulus_pa=self.g,
-            coefficients=KalkerCoefficients(
-                *(np.full(k, getattr(self.coef, c)) for c in ("c11", "c22", "c23", "c33"))
-            ),
-        )
+        patch = patch_at_load(self.a1, self.b1, self.g, self.coef, load)
         return np.atleast_2d(self.model.mu(gamma, patch))
 
     # --- anchoring and checking ----------------------------------------------------------------
@@ -314,7 +321,7 @@ class FastsimSurface:
         (at least +-5 saturation creepages), clipped to the table."""
         rng = np.random.default_rng(seed)
         xi0 = self._normalise(gamma0[None, :], np.array([load0]))[0][0]
-        half = np.maximum(3.0 * np.abs(xi0), 5.0 * self._lim / self.report["span"])
+        half = np.maximum(3.0 * np.abs(xi0), 5.0 * self._lim / self._span)
         xi = np.clip(rng.uniform(-1.0, 1.0, (n, 3)) * half, -self._lim, self._lim)
         err = self._spline_t(xi) - self._exact_t(xi)
         return {"max_error": float(np.abs(err).max()), "rms_error": float(np.sqrt(np.mean(err**2)))}
