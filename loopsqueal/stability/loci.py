@@ -66,7 +66,13 @@ class CharacteristicLociResponse:
 
 
 def characteristic_loci_response(
-    system, freq_hz=None, *, band_hz=None, jump_tolerance: float = 1e-6, warn: bool = True
+    system,
+    freq_hz=None,
+    *,
+    band_hz=None,
+    jump_tolerance: float = 1e-6,
+    warn: bool = True,
+    min_crossing_value: float | None = None,
 ):
     """Track all eigenvalues of ``Q(j omega)`` and find where each crosses the real axis.
 
@@ -83,6 +89,12 @@ def characteristic_loci_response(
     warn : bool
         Emit a :class:`~._adaptive.ResolutionWarning` when the grid does not resolve the loci (always
         stored in ``warnings``).
+    min_crossing_value : float, optional
+        Locate only the crossings that can lie at or beyond this real value [-]: a bracket whose ends
+        ``a``, ``b`` have ``max(Re a, Re b) + |b - a| < min_crossing_value`` is neither root-found nor
+        reported. On a resolved grid a locus stays within its chord's length of both ends between
+        them, so such a bracket cannot reach the value. The studies pass 1 (only crossings beyond +1
+        decide stability); default None locates every crossing.
 
     Returns
     -------
@@ -97,6 +109,10 @@ def characteristic_loci_response(
     # together (one batched evaluation of Q per iteration)
     sign_change = np.sign(loci.imag[:-1]) * np.sign(loci.imag[1:]) < 0  # (n-1, m)
     interval, locus = np.nonzero(sign_change)
+    if min_crossing_value is not None:
+        a, b = loci[interval, locus], loci[interval + 1, locus]
+        reach = np.maximum(a.real, b.real) + np.abs(b - a) >= float(min_crossing_value)
+        interval, locus = interval[reach], locus[reach]
     fa, fb = f[interval], f[interval + 1]
     la, lb = loci[interval, locus], loci[interval + 1, locus]
     # the refinement works on bracket ends only: lay them out as a two-point "curve" per bracket

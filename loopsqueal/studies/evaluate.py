@@ -51,6 +51,7 @@ from loopsqueal.stability import (
 )
 from loopsqueal.stability._adaptive import resolved_source
 from loopsqueal.stability._source import as_source
+from loopsqueal.stability.grid import mode_aware_grid
 from loopsqueal.stability.modes import crossing_mode as dominant_mode
 from loopsqueal.stability.modes import crossing_modes as dominant_modes
 from loopsqueal.studies.batch_contacts import build_contacts
@@ -69,6 +70,17 @@ __all__ = [
 
 #: Criterion codes stored in the results (index into this tuple).
 CRITERIA = ("poles", "max-eig", "loci")
+
+#: The seed grid the certified refinement starts from (:func:`~loopsqueal.stability.mode_aware_grid`):
+#: points per resonance, spaced uniformly in resonance phase, so that a resonance's circle in the
+#: eigenvalue plane is sampled every 360/7 = 51 degrees of its arc before any refinement (the chord of
+#: such an arc leaves the arc by at most 5 % of the circle's diameter), and a uniform background. The
+#: refinement (:mod:`loopsqueal.stability._adaptive`) adds points wherever an eigenvalue still moves
+#: by more than half its size; the analysis functions' default grid (16 and 400) spends most of its
+#: points on resonances whose circles are far smaller than that.
+SEED_POINTS_PER_MODE = 8
+#: Background points of the seed grid over the band (50 Hz steps over a 0-5 kHz band).
+SEED_BACKGROUND_POINTS = 100
 
 
 @dataclass(frozen=True)
@@ -193,12 +205,16 @@ def analyse_case(loop, band_hz, index: int, rows: dict, criteria=("max-eig",)) -
     if "max-eig" in criteria or "loci" in criteria:
         # one certified grid and one eigen-decomposition for both: the source is refined here once (the
         # criteria take a resolved source as it is), not once per criterion
-        src = resolved_source(as_source(loop, None, band_hz))
+        seed = mode_aware_grid(
+            loop, band_hz, points_per_mode=SEED_POINTS_PER_MODE, background_points=SEED_BACKGROUND_POINTS
+        )
+        src = resolved_source(as_source(loop, seed, band_hz))
         # the loci first, then the largest eigenvalue's crossings as the loci crossings that are the
         # largest eigenvalue there (max_eigenvalue_from_loci, as analyse_loop does: one evaluation of Q
         # at the crossings). Whatever criteria are asked for, max-eig is found this way, so its rows do
         # not depend on whether the loci are stored too.
-        lo_ = characteristic_loci_response(src)
+        # only the crossings that can lie beyond +1 are located (the rows keep no other)
+        lo_ = characteristic_loci_response(src, min_crossing_value=1.0)
         # (criterion code, freq, value, value picking the crossing eigenvalue -- NaN: the largest)
         parts = []
         if "max-eig" in criteria:
