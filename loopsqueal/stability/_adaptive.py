@@ -38,6 +38,8 @@ __all__ = [
     "refine_grid",
     "coarse_bands",
     "locus_steps",
+    "axis_passes",
+    "AXIS_ROUNDS",
     "resolved_source",
     "resolution_message",
 ]
@@ -75,7 +77,45 @@ def locus_steps(eigenvalues, floor: float) -> np.ndarray:
     return np.maximum(forward, backward)
 
 
-def refine_grid(freq_hz, matrices, evaluate, *, floor: float = ABSOLUTE_FLOOR, max_rounds: int = MAX_ROUNDS):
+def axis_passes(eigenvalues, beyond: float) -> np.ndarray:
+    """Which intervals may hide two crossings of the real axis beyond ``beyond``, shape (n_freq - 1,).
+
+    An eigenvalue whose move over an interval (the distance ``d`` to the nearest eigenvalue at the
+    other end) exceeds its distance to the real axis at an end, on the same side of the axis at both
+    ends and within ``d`` of the axis right of ``beyond``, can dip across the axis and back inside the
+    interval: two crossings and no sign change to bracket them. The relative-step test cannot see
+    this (a locus near ``|lambda| = 1`` may move by 0.5 in an interval), so such intervals are bisected
+    too until the move is smaller than the distance to the axis (Sirio, tread contact, case 105: two
+    crossings beyond +1, 11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
+    """
+    ev = np.asarray(eigenvalues)
+    if ev.shape[0] < 2 or ev.shape[1] == 0:
+        return np.zeros(max(ev.shape[0] - 1, 0), dtype=bool)
+    a, b = ev[:-1], ev[1:]
+    dist = np.abs(a[:, :, None] - b[:, None, :])  # (n-1, m old, m new)
+    out = np.zeros(a.shape[0], dtype=bool)
+    for x, y, d, j in ((a, b, dist.min(axis=2), dist.argmin(axis=2)), (b, a, dist.min(axis=1), dist.argmin(axis=1))):
+        yj = np.take_along_axis(y, j, axis=1)
+        same_side = np.sign(x.imag) == np.sign(yj.imag)
+        near = np.minimum(np.abs(x.imag), np.abs(yj.imag)) < d
+        right = np.maximum(x.real, yj.real) + d >= beyond
+        out |= np.any(same_side & near & right, axis=1)
+    return out
+
+
+#: Bisection rounds of the near-axis test (:func:`axis_passes`): 1/64 of a seed interval at most.
+AXIS_ROUNDS = 6
+
+
+def refine_grid(
+    freq_hz,
+    matrices,
+    evaluate,
+    *,
+    floor: float = ABSOLUTE_FLOOR,
+    max_rounds: int = MAX_ROUNDS,
+    axis_beyond: float | None = None,
+):
     """Bisect the grid until every eigenvalue moves by at most ``MAX_RELATIVE_STEP`` between points.
 
     Parameters
@@ -85,6 +125,9 @@ def refine_grid(freq_hz, matrices, evaluate, *, floor: float = ABSOLUTE_FLOOR, m
     evaluate : callable ``freq_hz -> (k, m, m)``
     floor : float
         Size floor of the relative step (module docstring).
+    axis_beyond : float, optional
+        Also bisect, for :data:`AXIS_ROUNDS` rounds at most, the intervals where an eigenvalue passes
+        the real axis beyond this value closer than it moves (:func:`axis_passes`); None: not.
 
     Returns
     -------
@@ -101,11 +144,14 @@ def refine_grid(freq_hz, matrices, evaluate, *, floor: float = ABSOLUTE_FLOOR, m
     ev = np.linalg.eigvals(mats)
     steps = locus_steps(ev, floor)
     worst = float(steps.max(initial=0.0))
-    bad = np.flatnonzero(steps > MAX_RELATIVE_STEP)
+    fails = steps > MAX_RELATIVE_STEP
+    if axis_beyond is not None:
+        fails |= axis_passes(ev, axis_beyond)
+    bad = np.flatnonzero(fails)
     # failing intervals as (left f, left eigenvalues, right f, right eigenvalues)
     lf, le, rf, re = f[bad], ev[bad], f[bad + 1], ev[bad + 1]
     new_f, new_m, new_e = [], [], []
-    for _ in range(max_rounds):
+    for round_ in range(max_rounds):
         keep = rf - lf > 1e-12 * rf
         lf, le, rf, re = lf[keep], le[keep], rf[keep], re[keep]
         if lf.size == 0:
@@ -119,6 +165,11 @@ def refine_grid(freq_hz, matrices, evaluate, *, floor: float = ABSOLUTE_FLOOR, m
         left = locus_steps(np.stack([le, me], axis=0).swapaxes(0, 1).reshape(-1, le.shape[1]), floor)[::2]
         right = locus_steps(np.stack([me, re], axis=0).swapaxes(0, 1).reshape(-1, le.shape[1]), floor)[::2]
         bl, br = left > MAX_RELATIVE_STEP, right > MAX_RELATIVE_STEP
+        if axis_beyond is not None and round_ < AXIS_ROUNDS - 1:
+            pair_l = np.stack([le, me], axis=1).reshape(-1, le.shape[1])
+            pair_r = np.stack([me, re], axis=1).reshape(-1, le.shape[1])
+            bl |= axis_passes(pair_l, axis_beyond)[::2]
+            br |= axis_passes(pair_r, axis_beyond)[::2]
         lf, le, rf, re = (
             np.concatenate([lf[bl], mf[br]]),
             np.concatenate([le[bl], me[br]]),
@@ -151,11 +202,12 @@ def coarse_bands(freq_hz, eigenvalues, floor: float = ABSOLUTE_FLOOR) -> list[tu
     return [(a, b) for a, b in bands]
 
 
-def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR):
+def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR, axis_beyond: float | None = None):
     """Return ``src`` on a grid that resolves its loci, with ``src.certificate`` set (once).
 
-    With a model behind ``src`` the grid is refined (:func:`refine_grid`); on a fixed grid the bands it
-    fails to resolve are listed. ``certificate``: ``refined`` (bool), ``points``, ``max_relative_step``
+    With a model behind ``src`` the grid is refined (:func:`refine_grid`, with ``axis_beyond`` passed
+    on: the studies pass 1 so that no pair of crossings beyond +1 hides in one interval); on a fixed
+    grid the bands it fails to resolve are listed. ``certificate``: ``refined`` (bool), ``points``, ``max_relative_step``
     (the criterion's worst interval; <= ``MAX_RELATIVE_STEP`` when resolved), ``resolved`` (bool) and
     ``coarse_bands_hz`` (the unresolved bands, [(lo, hi)]).
     """
@@ -164,7 +216,7 @@ def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR):
     if getattr(src, "certificate", None) is not None:
         return src
     if src.can_refine:
-        f, q, ev, worst = refine_grid(src.freq_hz, src.open_loop, src.evaluate, floor=floor)
+        f, q, ev, worst = refine_grid(src.freq_hz, src.open_loop, src.evaluate, floor=floor, axis_beyond=axis_beyond)
         out = OpenLoopSource(f, q, src.evaluate, src.q_at_infinity)
         out._eigenvalues = ev
         steps = locus_steps(ev, floor)

@@ -72,15 +72,17 @@ __all__ = [
 CRITERIA = ("poles", "max-eig", "loci")
 
 #: The seed grid the certified refinement starts from (:func:`~loopsqueal.stability.mode_aware_grid`):
-#: points per resonance, spaced uniformly in resonance phase, so that a resonance's circle in the
-#: eigenvalue plane is sampled every 360/7 = 51 degrees of its arc before any refinement (the chord of
-#: such an arc leaves the arc by at most 5 % of the circle's diameter), and a uniform background. The
-#: refinement (:mod:`loopsqueal.stability._adaptive`) adds points wherever an eigenvalue still moves
-#: by more than half its size; the analysis functions' default grid (16 and 400) spends most of its
-#: points on resonances whose circles are far smaller than that.
-SEED_POINTS_PER_MODE = 8
-#: Background points of the seed grid over the band (50 Hz steps over a 0-5 kHz band).
-SEED_BACKGROUND_POINTS = 100
+#: points per resonance, spaced uniformly in resonance phase (the peak and both flanks of every
+#: resonance sampled), and a uniform background. The refinement (:func:`~loopsqueal.stability._adaptive.
+#: refine_grid`) then adds points wherever an eigenvalue moves by more than half its size, and --
+#: ``axis_beyond=1`` -- wherever a locus passes the real axis beyond +1 closer than it moves (two
+#: crossings could hide in such an interval). The analysis functions' default grid (16 points per
+#: resonance, 400 background) spends most of its points on resonances whose circles in the eigenvalue
+#: plane are far smaller than that: the seed finds the same instabilities on every bundled study
+#: (``tests/studies/test_results_unchanged.py``) with a third to a half of the points.
+SEED_POINTS_PER_MODE = 4
+#: Background points of the seed grid over the band (100 Hz steps over a 0-5 kHz band).
+SEED_BACKGROUND_POINTS = 50
 
 
 @dataclass(frozen=True)
@@ -208,7 +210,7 @@ def analyse_case(loop, band_hz, index: int, rows: dict, criteria=("max-eig",)) -
         seed = mode_aware_grid(
             loop, band_hz, points_per_mode=SEED_POINTS_PER_MODE, background_points=SEED_BACKGROUND_POINTS
         )
-        src = resolved_source(as_source(loop, seed, band_hz))
+        src = resolved_source(as_source(loop, seed, band_hz), axis_beyond=1.0)
         # the loci first, then the largest eigenvalue's crossings as the loci crossings that are the
         # largest eigenvalue there (max_eigenvalue_from_loci, as analyse_loop does: one evaluation of Q
         # at the crossings). Whatever criteria are asked for, max-eig is found this way, so its rows do
