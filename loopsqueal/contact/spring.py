@@ -13,10 +13,15 @@ it is returned as a :class:`control.TransferFunction`; time-domain models use th
 
 from __future__ import annotations
 
-import control
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from loopsqueal.validation import InputError, require_array, require_positive
+
+
+if TYPE_CHECKING:  # python-control is imported where it is used (a study's workers never need it)
+    import control
 
 __all__ = [
     "contact_spring_mobility",
@@ -50,6 +55,8 @@ def contact_spring_mobility(stiffness_n_per_m, *, name: str = "contact_spring") 
     control.TransferFunction
         ``s / k_H`` [m/(N s)].
     """
+    import control
+
     k = require_positive("stiffness_n_per_m", stiffness_n_per_m)
     return control.tf([1.0 / k, 0.0], [1.0], inputs=["f_z"], outputs=["v_z"], name=name)
 

@@ -219,7 +219,6 @@ def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR, axis_beyond: float | 
         f, q, ev, worst = refine_grid(src.freq_hz, src.open_loop, src.evaluate, floor=floor, axis_beyond=axis_beyond)
         out = OpenLoopSource(f, q, src.evaluate, src.q_at_infinity)
         out._eigenvalues = ev
-        steps = locus_steps(ev, floor)
         bands = coarse_bands(f, ev, floor) if worst > MAX_RELATIVE_STEP else []
         refined = True
     else:

@@ -73,16 +73,20 @@ CRITERIA = ("poles", "max-eig", "loci")
 
 #: The seed grid the certified refinement starts from (:func:`~loopsqueal.stability.mode_aware_grid`):
 #: points per resonance, spaced uniformly in resonance phase (the peak and both flanks of every
-#: resonance sampled), and a uniform background. The refinement (:func:`~loopsqueal.stability._adaptive.
-#: refine_grid`) then adds points wherever an eigenvalue moves by more than half its size, and --
-#: ``axis_beyond=1`` -- wherever a locus passes the real axis beyond +1 closer than it moves (two
-#: crossings could hide in such an interval). The analysis functions' default grid (16 points per
-#: resonance, 400 background) spends most of its points on resonances whose circles in the eigenvalue
-#: plane are far smaller than that: the seed finds the same instabilities on every bundled study
-#: (``tests/studies/test_results_unchanged.py``) with a third to a half of the points.
+#: resonance the grid knows of sampled), and a uniform background. The refinement
+#: (:func:`~loopsqueal.stability._adaptive.refine_grid`) then adds points wherever an eigenvalue moves by
+#: more than half its size, and -- ``axis_beyond=1`` -- wherever a locus passes the real axis beyond +1
+#: closer than it moves (two crossings could hide in such an interval). The analysis functions' default
+#: grid (16 points per resonance) spends most of its points on resonances whose circles in the
+#: eigenvalue plane are far smaller than that. The background stays as dense as theirs: it is what
+#: samples the resonances the grid does not know of -- the spring-held modes shifted by a flexible
+#: rail (``loop_resonances`` places them on a rigid rail) -- whose whole circle the certificate cannot
+#: see between two points (Sirio hybrid, case 76: two crossings near 2295 Hz, 13-22 Hz from the
+#: nearest placed resonance, were lost with a 100 Hz background). ``tests/studies/test_results_unchanged.py``
+#: checks the instabilities against the code before.
 SEED_POINTS_PER_MODE = 4
-#: Background points of the seed grid over the band (100 Hz steps over a 0-5 kHz band).
-SEED_BACKGROUND_POINTS = 50
+#: Background points of the seed grid over the band (12.5 Hz steps over a 0-5 kHz band).
+SEED_BACKGROUND_POINTS = 400
 
 
 @dataclass(frozen=True)

@@ -30,8 +30,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from loopsqueal.blocks import contact_signal_names
@@ -57,6 +57,10 @@ from loopsqueal.wheel.response import WheelMobility
 
 # ModeLabel, FAMILIES, PARTNERS, complex_frequency and modal_mobility are re-exported here because the
 # wheel API is documented as living in this module; they are defined in labels.py and modal_sum.py.
+
+if TYPE_CHECKING:  # python-control is imported where it is used: a study's workers never need it
+    import control
+
 __all__ = [
     "FAMILIES",
     "PARTNERS",
@@ -438,6 +442,8 @@ class WheelModes:
         f = require_array("freq_hz", freq_hz, ndim=1, positive=True)
         if f.size > 1 and not np.all(np.diff(f) > 0):
             raise InputError("freq_hz: expected strictly increasing frequencies for an FRD")
+        import control
+
         y = self.mobility(f, points=points)
         m = y.shape[1]
         return control.frd(
