@@ -87,6 +87,9 @@ def axis_passes(eigenvalues, beyond: float) -> np.ndarray:
     this (a locus near ``|lambda| = 1`` may move by 0.5 in an interval), so such intervals are bisected
     too until the move is smaller than the distance to the axis (Sirio, tread contact, case 105: two
     crossings beyond +1, 11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
+
+    No test on the two ends sees a dip after which the locus returns to where it was (a whole
+    resonance circle between two points): that is what the density of the seed grid is for.
     """
     ev = np.asarray(eigenvalues)
     if ev.shape[0] < 2 or ev.shape[1] == 0:

@@ -10,11 +10,11 @@ One chunk is a fixed range of case indices. Its cases are drawn from their own s
   largest modal energy share). The crossings are those of the characteristic loci where the crossing
   locus is the largest eigenvalue (:func:`loopsqueal.stability.max_eigenvalue_from_loci`, as
   :func:`loopsqueal.stability.analyse_loop` does; ``tests/stability/test_criteria.py`` checks it
-  against the direct root-finding of :func:`~loopsqueal.stability.max_eigenvalue_response`), kept where
-  the direct route has a bracket (a sign change of ``Im lambda_max`` between grid points), so the rows
-  are the direct criterion's. It costs a fifth of the direct route's root-finding, whose brackets
-  across a jump of ``lambda_max`` between loci converge only linearly (:func:`_in_max_eig_brackets`
-  names the crossings the direct criterion cannot bracket);
+  against the direct root-finding of :func:`~loopsqueal.stability.max_eigenvalue_response`). Until
+  issue 15 the rows were kept only where ``Im lambda_max`` also changed sign between two grid points
+  (the direct route's brackets); that dropped genuine crossings of the largest eigenvalue inside an
+  interval whose ends see another locus as the largest, and it made the rows depend on the grid. The
+  rows are now every such crossing: a function of the loci alone, whatever grid certified them;
 * ``"loci"`` -- the characteristic loci (:func:`loopsqueal.stability.characteristic_loci_response`):
   every crossing beyond +1 of any eigenvalue of ``Q``, not only the largest (CONVENTIONS.md); on the
   same grid and eigen-decomposition as ``"max-eig"``;
@@ -225,7 +225,7 @@ def analyse_case(loop, band_hz, index: int, rows: dict, criteria=("max-eig",)) -
         parts = []
         if "max-eig" in criteria:
             me = max_eigenvalue_from_loci(lo_, src)
-            keep = (me.crossing_value > 1.0) & _in_max_eig_brackets(me)
+            keep = me.crossing_value > 1.0
             f, v = me.crossing_freq_hz[keep], me.crossing_value[keep]
             parts.append((np.full(f.size, 1), f, v, np.full(f.size, np.nan)))
         if "loci" in criteria:
@@ -238,22 +238,6 @@ def analyse_case(loop, band_hz, index: int, rows: dict, criteria=("max-eig",)) -
             modes = dominant_modes(loop, freq, pick)
             for c, f, v, m in zip(code, freq, value, modes, strict=True):
                 add(c, f, np.nan, v, m)
-
-
-def _in_max_eig_brackets(me) -> np.ndarray:
-    """Which crossings of ``me`` lie in a grid interval where ``Im lambda_max`` changes sign.
-
-    Those intervals are the brackets of the direct criterion (:func:`~loopsqueal.stability.
-    max_eigenvalue_response`); keeping the loci-derived crossings inside them gives the study the direct
-    criterion's crossings (the studies' published numbers). A crossing of ``lambda_max`` inside an
-    interval whose two ends see another locus as the largest has no such bracket: it is dropped here
-    as the direct criterion misses it (4 Sprinter cases in 450 at 4352 Hz, 1 at 3568 Hz, seed 0); the
-    loci criterion reports it.
-    """
-    f, lam = me.freq_hz, me.eigenvalue
-    bracket = np.sign(lam.imag[:-1]) * np.sign(lam.imag[1:]) < 0
-    i = np.clip(np.searchsorted(f, me.crossing_freq_hz, side="right") - 1, 0, max(f.size - 2, 0))
-    return bracket[i] if bracket.size else np.zeros(me.crossing_freq_hz.size, dtype=bool)
 
 
 def evaluate_chunk(

@@ -58,3 +58,50 @@ def test_every_sign_change_in_stored_data_is_reported(seed):
     assert accounted == changes.size
     if not res.certificate["resolved"]:  # a coarse grid says so, naming its bands
         assert any(issubclass(w.category, ResolutionWarning) for w in caught)
+
+
+def _dipping_locus(f_hz):
+    """A 1x1 "Q" whose eigenvalue dips across the real axis beyond +1 and back near 1000 Hz.
+
+    ``lambda(f) = 1.5 + 0.015 (f - 1000) + 0.1 j - 0.2 j exp(-((f - 1000) / 3)^2)``: Im lambda < 0 for
+    |f - 1000| < 3 sqrt(ln 2) Hz, so two crossings there (closed form), inside one 10 Hz interval whose
+    ends lie on the same side of the axis, 0.1 from it, and 0.15 apart -- a tenth of the eigenvalue's
+    size, so the relative-step test passes there, but more than their distance to the axis.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    lam = 1.5 + 0.015 * (f - 1000.0) + 0.1j - 0.2j * np.exp(-(((f - 1000.0) / 3.0) ** 2))
+    return lam[:, None, None]
+
+
+@pytest.mark.parametrize("beyond, found", [(None, 0), (1.0, 2)])
+def test_axis_pass_test_finds_two_crossings_hidden_in_one_interval(beyond, found):
+    from loopsqueal.stability._adaptive import refine_grid
+    from loopsqueal.stability._source import OpenLoopSource
+
+    seed = np.arange(905.0, 1100.0, 10.0)  # 995 and 1005 Hz bracket both crossings
+    f, q, ev, worst = refine_grid(seed, _dipping_locus(seed), _dipping_locus, axis_beyond=beyond)
+    src = OpenLoopSource(f, q, _dipping_locus)
+    src._eigenvalues = ev
+    src.certificate = {"refined": True, "points": f.size, "max_relative_step": worst, "resolved": True,
+                       "coarse_bands_hz": []}
+    loci = characteristic_loci_response(src)
+    assert loci.crossing_freq_hz.size == found
+    if found:
+        exact = 1000.0 + np.array([-1.0, 1.0]) * 3.0 * np.sqrt(np.log(2.0))  # Im lambda = 0
+        # root-found to |Im| <= 1e-10 |lambda| with a slope of ~0.05 per Hz: ~3e-9 Hz
+        np.testing.assert_allclose(np.sort(loci.crossing_freq_hz), exact, rtol=0, atol=1e-6)
+        # Re lambda there, from the same closed form; the root's 3e-9 Hz move it by 5e-11
+        np.testing.assert_allclose(np.sort(loci.crossing_value), 1.5 + 0.015 * (exact - 1000.0), atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_min_crossing_value_keeps_every_crossing_beyond_it(seed):
+    # reference: the same loci with every crossing located; those beyond +1 must be the same
+    loop = random_loop(seed)
+    band = (0.0, 1.5 * loop.wheel_freq_hz.max())
+    every = characteristic_loci_response(loop, band_hz=band)
+    beyond = characteristic_loci_response(loop, band_hz=band, min_crossing_value=1.0)
+    ref = np.sort(every.crossing_freq_hz[every.crossing_value > 1.0])
+    got = np.sort(beyond.crossing_freq_hz[beyond.crossing_value > 1.0])
+    np.testing.assert_array_equal(got, ref)  # same grid, same brackets, same root-finding
+    assert beyond.crossing_freq_hz.size <= every.crossing_freq_hz.size
