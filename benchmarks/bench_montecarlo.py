@@ -9,7 +9,8 @@ complex 6x6 matrices on one core (one BLAS thread), measured in the same run (be
 studies; the smaller is the unit, the larger says how much the load changed). A study's ratio (its
 wall time on 2 workers divided by the unit) compares across machines and loads. Aims (issue 15):
 450 Sprinter cases (``loopsqueal run sprinter-check-rail``) at <= 5.5 units, every bundled 450-case
-study <= 8 units. ``--cli`` times the command itself (450 cases, 2 workers, start-up included).
+study <= 8 units. ``--cli`` times the command itself (450 cases, 2 workers, start-up included), with
+the unit measured right before and after each run (the machine's speed drifts under load).
 
 Run: ``python benchmarks/bench_montecarlo.py [--cases N] [--only CASE ...] [--cli] [--wheel-dir DIR]``.
 ``--wheel-dir`` points the cases at modal files ``DIR/<name>.json`` (e.g. a build of the FE datasets
@@ -94,11 +95,17 @@ def bench(name: str, n: int, wheel_dir, tmp: Path, unit: float) -> None:
     print("  ".join(row), flush=True)
 
 
-def bench_cli(name: str, tmp: Path, unit: float) -> float:
-    """Wall time [s] of ``loopsqueal run NAME`` (450 cases, 2 workers, start-up included); prints it."""
+def bench_cli(name: str, tmp: Path, unit: float | None = None) -> float:
+    """Wall time [s] of ``loopsqueal run NAME`` (450 cases, 2 workers, start-up included); prints it.
+
+    The reference unit is measured right before and right after the run and the ratio taken to their
+    mean: this machine's speed drifts by up to 1.7x under sustained load (the unit measured every few
+    seconds of a steady load went from 2.1 to 3.7 s), so a unit measured minutes away misstates it.
+    """
     import subprocess
 
     out = tmp / f"cli-{name}"
+    before = reference_unit(1)
     t0 = time.perf_counter()
     subprocess.run(
         [sys.executable, "-m", "loopsqueal.cli", "run", name, "--workers", "2", "--out", str(out)],
@@ -106,7 +113,13 @@ def bench_cli(name: str, tmp: Path, unit: float) -> float:
         stdout=subprocess.DEVNULL,
     )
     wall = time.perf_counter() - t0
-    print(f"loopsqueal run {name:30s} {wall:6.1f} s wall = {wall / unit:4.1f} units", flush=True)
+    after = reference_unit(1)
+    mean = 0.5 * (before + after)
+    print(
+        f"loopsqueal run {name:30s} {wall:6.1f} s wall = {wall / mean:4.1f} units "
+        f"(unit {before:.2f} s before, {after:.2f} s after)",
+        flush=True,
+    )
     return wall
 
 
@@ -144,7 +157,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             if args.cli:
-                bench_cli(name, Path(tmp), unit)
+                bench_cli(name, Path(tmp))
             else:
                 bench(name, args.cases, args.wheel_dir, Path(tmp), unit)
         after = reference_unit()

@@ -40,6 +40,7 @@ f_z[c], f_spin[c]`` and outputs ``v_x[c], v_y[c], v_z[c], v_spin[c]`` for ``c = 
 
 from __future__ import annotations
 
+import sys
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -470,6 +471,15 @@ class FrequencyDataBlock:
         return f"FrequencyDataBlock({self.name!r}, {self.n_dofs} DOFs, {self.freq_hz.size} frequencies)"
 
 
+def _own_block(obj, what: str):
+    if isinstance(obj, MobilityBlock):
+        return obj
+    raise InputError(
+        f"{what} = {type(obj).__name__}: expected a python-control system (StateSpace, TransferFunction, "
+        "FrequencyResponseData) or a mobility block (n_dofs and mobility(freq_hz))"
+    )
+
+
 def as_block(obj, *, name: str | None = None, n_dofs: int | None = None, what: str = "block"):
     """Return ``obj`` as a :class:`MobilityBlock`.
 
@@ -490,9 +500,12 @@ def as_block(obj, *, name: str | None = None, n_dofs: int | None = None, what: s
     MobilityBlock
         The block.
     """
-    import control
-
-    if isinstance(obj, control.FrequencyResponseData):
+    # a python-control system exists only once python-control is imported: the study's workers, whose
+    # blocks are the package's own, do not pay its import (2-3 s) for this check
+    control = sys.modules.get("control")
+    if control is None:
+        block = _own_block(obj, what)
+    elif isinstance(obj, control.FrequencyResponseData):
         block = FrequencyDataBlock(obj, name=name)
     elif isinstance(obj, control.StateSpace | control.TransferFunction):
         if not isinstance(obj, control.StateSpace) and obj.ninputs != obj.noutputs:
@@ -503,13 +516,8 @@ def as_block(obj, *, name: str | None = None, n_dofs: int | None = None, what: s
         block = StateSpaceBlock(obj, name=name)
     elif isinstance(obj, control.LTI):
         raise InputError(f"{what} = {type(obj).__name__}: expected a StateSpace, TransferFunction or FRD")
-    elif isinstance(obj, MobilityBlock):
-        block = obj
     else:
-        raise InputError(
-            f"{what} = {type(obj).__name__}: expected a python-control system (StateSpace, TransferFunction, "
-            "FrequencyResponseData) or a mobility block (n_dofs and mobility(freq_hz))"
-        )
+        block = _own_block(obj, what)
     if n_dofs is not None and int(block.n_dofs) != int(n_dofs):
         raise InputError(
             f"{what} has {block.n_dofs} inputs and outputs: expected {n_dofs} (4 per contact: x, y, z, spin "

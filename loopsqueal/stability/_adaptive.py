@@ -57,6 +57,29 @@ ABSOLUTE_FLOOR = 0.5
 MAX_ROUNDS = 14
 
 
+def _pair_tests(a, b, floor: float, beyond: float | None = None):
+    """Relative steps (and near-axis passes) of intervals with end eigenvalues ``a``, ``b`` (k, m).
+
+    One distance matrix serves both tests (:func:`locus_steps`, :func:`axis_passes`); the second is
+    None when ``beyond`` is.
+    """
+    dist = np.abs(a[:, :, None] - b[:, None, :])  # (k, m left, m right)
+    d_ab, d_ba = dist.min(axis=2), dist.min(axis=1)
+    steps = np.maximum(
+        (d_ab / np.maximum(np.abs(a), floor)).max(axis=1), (d_ba / np.maximum(np.abs(b), floor)).max(axis=1)
+    )
+    if beyond is None:
+        return steps, None
+    passes = np.zeros(a.shape[0], dtype=bool)
+    for x, y, d, j in ((a, b, d_ab, dist.argmin(axis=2)), (b, a, d_ba, dist.argmin(axis=1))):
+        yj = np.take_along_axis(y, j, axis=1)
+        same_side = np.sign(x.imag) == np.sign(yj.imag)
+        near = np.minimum(np.abs(x.imag), np.abs(yj.imag)) < d
+        right = np.maximum(x.real, yj.real) + d >= beyond
+        passes |= np.any(same_side & near & right, axis=1)
+    return steps, passes
+
+
 def locus_steps(eigenvalues, floor: float) -> np.ndarray:
     """Largest relative move per interval of the eigenvalues, shape (n_freq - 1,).
 
@@ -64,17 +87,23 @@ def locus_steps(eigenvalues, floor: float) -> np.ndarray:
     eigenvalues at the two ends (each eigenvalue's distance to the nearest one at the other end, the
     largest of them), relative to the eigenvalue's size floored at ``floor``: a locus that moves by
     ``d`` moves the set by at most ``d``, and a set that moves by ``d`` has a locus moving by ``d``.
+
+    Parameters
+    ----------
+    eigenvalues : array_like, shape (n_freq, m)
+        Eigenvalues at each frequency, in any order.
+    floor : float
+        Size below which an eigenvalue's move is measured against ``floor`` [-].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_freq - 1,)
+        The largest relative move in each interval [-].
     """
     ev = np.asarray(eigenvalues)
     if ev.shape[0] < 2 or ev.shape[1] == 0:
         return np.zeros(max(ev.shape[0] - 1, 0))
-    a, b = ev[:-1], ev[1:]
-    dist = np.abs(a[:, :, None] - b[:, None, :])  # (n-1, m old, m new)
-    size_a = np.maximum(np.abs(a), floor)
-    size_b = np.maximum(np.abs(b), floor)
-    forward = (dist.min(axis=2) / size_a).max(axis=1)
-    backward = (dist.min(axis=1) / size_b).max(axis=1)
-    return np.maximum(forward, backward)
+    return _pair_tests(ev[:-1], ev[1:], floor)[0]
 
 
 def axis_passes(eigenvalues, beyond: float) -> np.ndarray:
@@ -90,20 +119,23 @@ def axis_passes(eigenvalues, beyond: float) -> np.ndarray:
 
     No test on the two ends sees a dip after which the locus returns to where it was (a whole
     resonance circle between two points): that is what the density of the seed grid is for.
+
+    Parameters
+    ----------
+    eigenvalues : array_like, shape (n_freq, m)
+        Eigenvalues at each frequency, in any order.
+    beyond : float
+        Real value right of which crossings matter [-] (1 for the squeal criteria).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (n_freq - 1,)
+        True for the intervals to bisect.
     """
     ev = np.asarray(eigenvalues)
     if ev.shape[0] < 2 or ev.shape[1] == 0:
         return np.zeros(max(ev.shape[0] - 1, 0), dtype=bool)
-    a, b = ev[:-1], ev[1:]
-    dist = np.abs(a[:, :, None] - b[:, None, :])  # (n-1, m old, m new)
-    out = np.zeros(a.shape[0], dtype=bool)
-    for x, y, d, j in ((a, b, dist.min(axis=2), dist.argmin(axis=2)), (b, a, dist.min(axis=1), dist.argmin(axis=1))):
-        yj = np.take_along_axis(y, j, axis=1)
-        same_side = np.sign(x.imag) == np.sign(yj.imag)
-        near = np.minimum(np.abs(x.imag), np.abs(yj.imag)) < d
-        right = np.maximum(x.real, yj.real) + d >= beyond
-        out |= np.any(same_side & near & right, axis=1)
-    return out
+    return _pair_tests(ev[:-1], ev[1:], 0.0, beyond)[1]
 
 
 #: Bisection rounds of the near-axis test (:func:`axis_passes`): 1/64 of a seed interval at most.
@@ -145,11 +177,13 @@ def refine_grid(
     f = np.asarray(freq_hz, dtype=float)
     mats = np.asarray(matrices)
     ev = np.linalg.eigvals(mats)
-    steps = locus_steps(ev, floor)
+    if ev.shape[0] < 2 or ev.shape[1] == 0:
+        return f, mats, ev, 0.0
+    steps, passes = _pair_tests(ev[:-1], ev[1:], floor, axis_beyond)
     worst = float(steps.max(initial=0.0))
     fails = steps > MAX_RELATIVE_STEP
-    if axis_beyond is not None:
-        fails |= axis_passes(ev, axis_beyond)
+    if passes is not None:
+        fails |= passes
     bad = np.flatnonzero(fails)
     # failing intervals as (left f, left eigenvalues, right f, right eigenvalues)
     lf, le, rf, re = f[bad], ev[bad], f[bad + 1], ev[bad + 1]
@@ -165,14 +199,13 @@ def refine_grid(
         new_f.append(mf)
         new_m.append(mm)
         new_e.append(me)
-        left = locus_steps(np.stack([le, me], axis=0).swapaxes(0, 1).reshape(-1, le.shape[1]), floor)[::2]
-        right = locus_steps(np.stack([me, re], axis=0).swapaxes(0, 1).reshape(-1, le.shape[1]), floor)[::2]
+        beyond = axis_beyond if round_ < AXIS_ROUNDS - 1 else None
+        left, pass_l = _pair_tests(le, me, floor, beyond)
+        right, pass_r = _pair_tests(me, re, floor, beyond)
         bl, br = left > MAX_RELATIVE_STEP, right > MAX_RELATIVE_STEP
-        if axis_beyond is not None and round_ < AXIS_ROUNDS - 1:
-            pair_l = np.stack([le, me], axis=1).reshape(-1, le.shape[1])
-            pair_r = np.stack([me, re], axis=1).reshape(-1, le.shape[1])
-            bl |= axis_passes(pair_l, axis_beyond)[::2]
-            br |= axis_passes(pair_r, axis_beyond)[::2]
+        if beyond is not None:
+            bl |= pass_l
+            br |= pass_r
         lf, le, rf, re = (
             np.concatenate([lf[bl], mf[br]]),
             np.concatenate([le[bl], me[br]]),
