@@ -52,9 +52,10 @@ def _tree(proc) -> list:
 
 def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path, monkeypatch):
     out = tmp_path / "out"
-    # 60 cases: six chunks, so that the signal lands while chunks are still being computed (with 30, the
-    # faster study of issue 15 sometimes had every chunk in before the first part was seen)
-    proc = _start(out, "--cases", "60", "--workers", "2", "--criteria", "max-eig")
+    # 200 cases: twenty chunks, so that the signal lands while chunks are still being computed (with 30,
+    # and then 60, the faster study and workers of issue 15 had every chunk in before the signal)
+    n_cases, n_chunks = 200, 20
+    proc = _start(out, "--cases", str(n_cases), "--workers", "2", "--criteria", "max-eig")
     procs = []
     try:
         wait_for(lambda: parts_of(out), 60, "the first finished chunk", proc, step=0.02)
@@ -67,7 +68,7 @@ def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path,
         assert len(lines) == 1 and "Traceback" not in err, err  # the workers printed nothing either
         assert lines[0].startswith("loopsqueal run: stopped by SIGINT; ")
         kept = parts_of(out)
-        assert f"{10 * len(kept)} of 60 cases finished and kept in {out / 'parts'}" in lines[0]
+        assert f"{10 * len(kept)} of {n_cases} cases finished and kept in {out / 'parts'}" in lines[0]
         wait_for(lambda: not alive(procs), 10, "the workers to be gone")
         assert not (out / ".loopsqueal.lock").exists()
     finally:
@@ -81,8 +82,8 @@ def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path,
     real = mc.run_chunk
     monkeypatch.setattr(mc, "run_chunk", lambda *a, **k: calls.append(a[2]) or real(*a, **k))
     assert main([*argv[1:], "--workers", "1"]) == 0
-    assert len(calls) == 6 - len(kept)
-    assert open_results(out).n_cases == 60 and not (out / "parts").exists()
+    assert len(calls) == n_chunks - len(kept)
+    assert open_results(out).n_cases == n_cases and not (out / "parts").exists()
 
 
 def test_sigkill_leaves_no_process_and_the_stale_lock_is_taken_over(tmp_path, caplog):
