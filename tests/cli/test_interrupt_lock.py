@@ -33,6 +33,12 @@ from loopsqueal.studies import open_results  # noqa: E402
 CASE = "sprinter-check-rail"  # about 0.1 s a case: a chunk of 10 takes about a second
 
 
+def _default_sigint() -> None:
+    # a terminal's process takes Ctrl-C; a test run started in the background by a non-interactive shell
+    # inherits SIGINT ignored (POSIX), and so would the command, which then ran to its end
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path, *extra) -> subprocess.Popen:
     """``loopsqueal run`` in its own session (a process group a terminal's Ctrl-C would reach)."""
     return subprocess.Popen(
@@ -42,6 +48,7 @@ def _start(out: Path, *extra) -> subprocess.Popen:
         text=True,
         env=env(),
         start_new_session=True,
+        preexec_fn=_default_sigint,
     )
 
 
@@ -52,9 +59,9 @@ def _tree(proc) -> list:
 
 def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path, monkeypatch):
     out = tmp_path / "out"
-    # 200 cases: twenty chunks, so that the signal lands while chunks are still being computed (with 30,
-    # and then 60, the faster study and workers of issue 15 had every chunk in before the signal)
-    n_cases, n_chunks = 200, 20
+    # 100 cases: ten chunks, so that the signal lands while chunks are still being computed (with 30 the
+    # faster study of issue 15 sometimes had every chunk in before the first part was seen)
+    n_cases, n_chunks = 100, 10
     proc = _start(out, "--cases", str(n_cases), "--workers", "2", "--criteria", "max-eig")
     procs = []
     try:
