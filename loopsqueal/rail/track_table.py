@@ -48,6 +48,8 @@ _EXACT_SHARE = 0.01
 _MARGIN = 0.02
 #: Lowest frequency tabulated [Hz]; below it (a few points of a background grid) the model is exact.
 _MIN_TABLE_HZ = 1.0
+#: Contact geometries whose transformation rows a table keeps (the most recent ones).
+_ROWS_KEPT = 64
 
 
 @dataclass(frozen=True, eq=False)
@@ -264,6 +266,10 @@ class TabulatedTrack:
         if key not in self._rows:
             from loopsqueal.frames import contact_transformation
 
+            # every case of a study draws its own contact geometry: keep the last few (a case evaluates
+            # its rows some 20 times), not one entry per case (1e5 cases would hold ~100 MB per worker)
+            if len(self._rows) >= _ROWS_KEPT:
+                self._rows.pop(next(iter(self._rows)))
             self._rows[key] = contact_transformation((0.0, key[0], key[1]), key[2])
         return self._rows[key]
 
