@@ -19,7 +19,6 @@ import numpy as np
 
 from loopsqueal.validation import InputError, require_array, require_positive
 
-
 if TYPE_CHECKING:  # python-control is imported where it is used (a study's workers never need it)
     import control
 

@@ -243,16 +243,18 @@ def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR, axis_beyond: float | 
 
     With a model behind ``src`` the grid is refined (:func:`refine_grid`, with ``axis_beyond`` passed
     on: the studies pass 1 so that no pair of crossings beyond +1 hides in one interval); on a fixed
-    grid the bands it fails to resolve are listed. ``certificate``: ``refined`` (bool), ``points``, ``max_relative_step``
-    (the criterion's worst interval; <= ``MAX_RELATIVE_STEP`` when resolved), ``resolved`` (bool) and
-    ``coarse_bands_hz`` (the unresolved bands, [(lo, hi)]).
+    grid the bands it fails to resolve are listed. ``certificate``: ``refined`` (bool), ``points``,
+    ``max_relative_step`` (the criterion's worst interval; <= ``MAX_RELATIVE_STEP`` when resolved),
+    ``resolved`` (bool) and ``coarse_bands_hz`` (the unresolved bands, [(lo, hi)]).
     """
     from loopsqueal.stability._source import OpenLoopSource
 
     if getattr(src, "certificate", None) is not None:
         return src
     if src.can_refine:
-        f, q, ev, worst = refine_grid(src.freq_hz, src.open_loop, src.evaluate, floor=floor, axis_beyond=axis_beyond)
+        f, q, ev, worst = refine_grid(
+            src.freq_hz, src.open_loop, src.evaluate, floor=floor, axis_beyond=axis_beyond
+        )
         out = OpenLoopSource(f, q, src.evaluate, src.q_at_infinity)
         out._eigenvalues = ev
         bands = coarse_bands(f, ev, floor) if worst > MAX_RELATIVE_STEP else []

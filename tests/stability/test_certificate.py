@@ -82,8 +82,13 @@ def test_axis_pass_test_finds_two_crossings_hidden_in_one_interval(beyond, found
     f, q, ev, worst = refine_grid(seed, _dipping_locus(seed), _dipping_locus, axis_beyond=beyond)
     src = OpenLoopSource(f, q, _dipping_locus)
     src._eigenvalues = ev
-    src.certificate = {"refined": True, "points": f.size, "max_relative_step": worst, "resolved": True,
-                       "coarse_bands_hz": []}
+    src.certificate = {
+        "refined": True,
+        "points": f.size,
+        "max_relative_step": worst,
+        "resolved": True,
+        "coarse_bands_hz": [],
+    }
     loci = characteristic_loci_response(src)
     assert loci.crossing_freq_hz.size == found
     if found:

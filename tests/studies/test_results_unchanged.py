@@ -37,7 +37,9 @@ REFERENCE = json.loads((Path(__file__).parent / "data" / "reference_rows.json").
 
 
 def _key_sorted(columns: dict):
-    keys = np.c_[np.asarray(columns["case"]), np.asarray(columns["criterion"]), np.asarray(columns["mode_index"])]
+    keys = np.c_[
+        np.asarray(columns["case"]), np.asarray(columns["criterion"]), np.asarray(columns["mode_index"])
+    ]
     keys = keys.reshape(-1, 3).astype(int)
     freq = np.asarray(columns["freq_hz"], dtype=float)
     order = np.lexsort((freq, keys[:, 2], keys[:, 1], keys[:, 0]))
@@ -75,7 +77,9 @@ def test_same_instabilities_as_before_the_speed_work(name):
         assert hit.sum() == 1, (name, int(c), int(m), float(f))  # every old max-eig row is still there
         matched |= hit
     ctx = load_context(case)
-    for c, f, v in zip(new["case"][~matched], new["freq_hz"][~matched], new["eigenvalue_real"][~matched], strict=True):
+    for c, f, v in zip(
+        new["case"][~matched], new["freq_hz"][~matched], new["eigenvalue_real"][~matched], strict=True
+    ):
         # a new max-eig row: a loci crossing (same case and frequency) at which Re lambda is the
         # largest eigenvalue's modulus -- the eigenvalues of Q there, from a loop built anew
         assert np.any((k1[:, 0] == c) & np.isclose(f1, f, rtol=1e-12, atol=0)), (name, int(c), float(f))
