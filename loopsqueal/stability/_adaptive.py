@@ -38,7 +38,6 @@ __all__ = [
     "refine_grid",
     "coarse_bands",
     "locus_steps",
-    "axis_passes",
     "AXIS_ROUNDS",
     "resolved_source",
     "resolution_message",
@@ -58,10 +57,20 @@ MAX_ROUNDS = 14
 
 
 def _pair_tests(a, b, floor: float, beyond: float | None = None):
-    """Relative steps (and near-axis passes) of intervals with end eigenvalues ``a``, ``b`` (k, m).
+    """Relative steps and near-axis passes of intervals with end eigenvalues ``a``, ``b`` (k, m).
 
-    One distance matrix serves both tests (:func:`locus_steps`, :func:`axis_passes`); the second is
-    None when ``beyond`` is.
+    One distance matrix serves both tests. The steps are :func:`locus_steps`'. The passes (None when
+    ``beyond`` is) say which intervals may hide two crossings of the real axis beyond ``beyond``: an
+    eigenvalue whose move over the interval (the distance ``d`` to the nearest eigenvalue at the other
+    end) exceeds its distance to the real axis at an end, on the same side of the axis at both ends and
+    within ``d`` of the axis right of ``beyond``, can dip across the axis and back inside the interval
+    -- two crossings and no sign change to bracket them. The relative-step test cannot see this (a
+    locus near ``|lambda| = 1`` may move by 0.5 in an interval), so :func:`refine_grid` bisects such
+    intervals too until the move is smaller than the distance to the axis (Sirio, tread contact, case
+    105: two crossings beyond +1, 11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
+
+    No test on the two ends sees a dip after which the locus returns to where it was (a whole
+    resonance circle between two points): that is what the density of the seed grid is for.
     """
     dist = np.abs(a[:, :, None] - b[:, None, :])  # (k, m left, m right)
     d_ab, d_ba = dist.min(axis=2), dist.min(axis=1)
@@ -106,39 +115,7 @@ def locus_steps(eigenvalues, floor: float) -> np.ndarray:
     return _pair_tests(ev[:-1], ev[1:], floor)[0]
 
 
-def axis_passes(eigenvalues, beyond: float) -> np.ndarray:
-    """Which intervals may hide two crossings of the real axis beyond ``beyond``, shape (n_freq - 1,).
-
-    An eigenvalue whose move over an interval (the distance ``d`` to the nearest eigenvalue at the
-    other end) exceeds its distance to the real axis at an end, on the same side of the axis at both
-    ends and within ``d`` of the axis right of ``beyond``, can dip across the axis and back inside the
-    interval: two crossings and no sign change to bracket them. The relative-step test cannot see
-    this (a locus near ``|lambda| = 1`` may move by 0.5 in an interval), so such intervals are bisected
-    too until the move is smaller than the distance to the axis (Sirio, tread contact, case 105: two
-    crossings beyond +1, 11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
-
-    No test on the two ends sees a dip after which the locus returns to where it was (a whole
-    resonance circle between two points): that is what the density of the seed grid is for.
-
-    Parameters
-    ----------
-    eigenvalues : array_like, shape (n_freq, m)
-        Eigenvalues at each frequency, in any order.
-    beyond : float
-        Real value right of which crossings matter [-] (1 for the squeal criteria).
-
-    Returns
-    -------
-    numpy.ndarray of bool, shape (n_freq - 1,)
-        True for the intervals to bisect.
-    """
-    ev = np.asarray(eigenvalues)
-    if ev.shape[0] < 2 or ev.shape[1] == 0:
-        return np.zeros(max(ev.shape[0] - 1, 0), dtype=bool)
-    return _pair_tests(ev[:-1], ev[1:], 0.0, beyond)[1]
-
-
-#: Bisection rounds of the near-axis test (:func:`axis_passes`): 1/64 of a seed interval at most.
+#: Bisection rounds of the near-axis test (:func:`_pair_tests`): 1/64 of a seed interval at most.
 AXIS_ROUNDS = 6
 
 
@@ -162,7 +139,7 @@ def refine_grid(
         Size floor of the relative step (module docstring).
     axis_beyond : float, optional
         Also bisect, for :data:`AXIS_ROUNDS` rounds at most, the intervals where an eigenvalue passes
-        the real axis beyond this value closer than it moves (:func:`axis_passes`); None: not.
+        the real axis beyond this value closer than it moves (:func:`_pair_tests`); None: not.
 
     Returns
     -------

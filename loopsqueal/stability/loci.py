@@ -109,12 +109,11 @@ def characteristic_loci_response(
     # together (one batched evaluation of Q per iteration)
     sign_change = np.sign(loci.imag[:-1]) * np.sign(loci.imag[1:]) < 0  # (n-1, m)
     interval, locus = np.nonzero(sign_change)
-    if min_crossing_value is not None:
-        a, b = loci[interval, locus], loci[interval + 1, locus]
-        reach = np.maximum(a.real, b.real) + np.abs(b - a) >= float(min_crossing_value)
-        interval, locus = interval[reach], locus[reach]
-    fa, fb = f[interval], f[interval + 1]
     la, lb = loci[interval, locus], loci[interval + 1, locus]
+    if min_crossing_value is not None:
+        reach = np.maximum(la.real, lb.real) + np.abs(lb - la) >= float(min_crossing_value)
+        interval, locus, la, lb = interval[reach], locus[reach], la[reach], lb[reach]
+    fa, fb = f[interval], f[interval + 1]
     # the refinement works on bracket ends only: lay them out as a two-point "curve" per bracket
     f2 = np.stack([fa, fb], axis=1).ravel()
     l2 = np.stack([la, lb], axis=1).ravel()

@@ -55,12 +55,11 @@ from loopsqueal.wheel.modal_block import ModalBlock
 from loopsqueal.wheel.modal_sum import complex_frequency, modal_mobility
 from loopsqueal.wheel.response import WheelMobility
 
-# ModeLabel, FAMILIES, PARTNERS, complex_frequency and modal_mobility are re-exported here because the
-# wheel API is documented as living in this module; they are defined in labels.py and modal_sum.py.
-
 if TYPE_CHECKING:  # python-control is imported where it is used: a study's workers never need it
     import control
 
+# ModeLabel, FAMILIES, PARTNERS, complex_frequency and modal_mobility are re-exported here because the
+# wheel API is documented as living in this module; they are defined in labels.py and modal_sum.py.
 __all__ = [
     "FAMILIES",
     "PARTNERS",
