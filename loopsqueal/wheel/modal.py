@@ -150,6 +150,22 @@ class WheelModes:
         if self.source is not None and not isinstance(self.source, str):
             raise InputError(f"source = {self.source!r}: expected a string or None")
 
+    def __getstate__(self) -> dict:
+        # the read-only view of the points does not pickle (the time domain's set-up cache, the
+        # executors): the points travel as a plain dict and are made read-only again on arrival
+        state = dict(self.__dict__)
+        if self.points is not None:
+            state["points"] = dict(self.points)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        points = state.get("points")
+        if points is not None:
+            for arr in points.values():
+                arr.flags.writeable = False
+            state = {**state, "points": MappingProxyType(dict(points))}
+        self.__dict__.update(state)
+
     def __repr__(self) -> str:
         pts = list(self.points) if self.points else []
         return (

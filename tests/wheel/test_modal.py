@@ -368,3 +368,23 @@ def test_blocked_modal_sum_equals_mode_by_mode_extended_precision_sum(axis):
     assert float(np.max(diff / np.abs(ref[1:]).max(axis=1))) < 5e-12  # rounding (see docstring)
     if axis == "imaginary":
         assert np.all(got[0] == 0.0)  # s = 0: no velocity
+
+
+def test_wheel_with_points_pickles_and_keeps_them_read_only():
+    """Regression: ``points`` is a read-only mapping, which ``pickle`` refuses; the time domain's set-up
+    cache pickles the wheel (``loopsqueal simulate sirio-two-contact-inner`` failed on a fresh cache).
+    Reference: the wheel before pickling -- the round trip is exact, so equality is bit for bit."""
+    import pickle
+
+    base = random_wheel(5)
+    rng = np.random.default_rng(3)
+    flange = {"flange": rng.normal(size=(5, 6))}
+    wheel = WheelModes(base.freq_hz, base.damping_ratio, base.shapes, points=flange)
+    back = pickle.loads(pickle.dumps(wheel, protocol=pickle.HIGHEST_PROTOCOL))
+    np.testing.assert_array_equal(back.points["flange"], wheel.points["flange"])
+    f = np.array([200.0, 1234.5])
+    np.testing.assert_array_equal(back.mobility(f, points=TWO_POINTS), wheel.mobility(f, points=TWO_POINTS))
+    with pytest.raises(TypeError):
+        back.points["tread"] = np.zeros((5, 6))  # still a read-only mapping
+    with pytest.raises(ValueError):
+        back.points["flange"][0, 0] = 1.0  # of read-only arrays
