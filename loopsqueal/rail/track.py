@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loopsqueal.frames import DOF_NAMES, contact_transformation, rigid_transformation
+from loopsqueal.rail.contact_map import ContactMap
 from loopsqueal.rail.lateral import lateral_torsional_receptance
 from loopsqueal.rail.lateral_euler import lateral_torsional_receptance_euler
 from loopsqueal.rail.longitudinal import longitudinal_receptance
@@ -42,7 +43,7 @@ from loopsqueal.rail.support import TrackSupport
 from loopsqueal.rail.vertical import vertical_receptance
 from loopsqueal.validation import InputError, require_array, require_choice
 
-__all__ = ["Track", "TrackMobility", "BEAM_THEORIES", "LATERAL_MODELS", "assemble_contact_mobility"]
+__all__ = ["Track", "TrackMobility", "BEAM_THEORIES", "LATERAL_MODELS"]
 
 BEAM_THEORIES = ("timoshenko", "euler")
 LATERAL_MODELS = ("rigid-section", "multiple-beam")
@@ -66,42 +67,6 @@ def _sandwich(left: np.ndarray, a: np.ndarray, right: np.ndarray | None = None) 
     ar = (a.reshape(-1, 6) @ right.T).reshape(lead + (6, right.shape[0]))  # a @ right^T
     out = (np.swapaxes(ar, -1, -2).reshape(-1, 6) @ left.T).reshape(lead + (right.shape[0], left.shape[0]))
     return np.swapaxes(out, -1, -2)
-
-
-def assemble_contact_mobility(freq_hz, positions_m, rows, rail_frame) -> np.ndarray:
-    """Return the contact mobility ``T_i Y_0(x_i - x_j) T_j^T`` of contacts on one rail (n, 4 n_c, 4 n_c).
-
-    Parameters
-    ----------
-    freq_hz : array_like, shape (n,)
-        Frequencies [Hz], > 0.
-    positions_m : array_like, shape (n_c,)
-        Contact positions x along the rail [m].
-    rows : sequence of numpy.ndarray, shape (4, 6)
-        Real contact rows ``T_i`` of each contact, [-] between like DOFs and [m] (lever arms of the
-        cross-section offset) from rotations to translations
-        (:func:`loopsqueal.frames.contact_transformation`).
-    rail_frame : callable ``(freq_hz, distances (m,)) -> (m, n, 6, 6)``
-        The rail-frame mobility ``Y_0`` at the head top for each distance [m] (exact:
-        :meth:`Track._mobilities`; tabulated: :class:`~loopsqueal.rail.track_table.TabulatedTrack`).
-
-    Returns
-    -------
-    numpy.ndarray, shape (n, 4 n_c, 4 n_c), complex
-        Block (i, j) is the velocity at contact i per force at contact j, contact DOFs
-        [x, y, z, spin]: m/(N s) for force-translation, rad/(N m s) for moment-spin, m/(N m s)
-        and rad/(N s) for the cross terms.
-    """
-    xs = np.asarray(positions_m, dtype=float)
-    n_c = xs.size
-    deltas = np.unique(np.concatenate([xs[:, None] - xs[None, :]]).ravel())
-    y_all = rail_frame(freq_hz, deltas)
-    out = np.empty((np.size(freq_hz), 4 * n_c, 4 * n_c), dtype=complex)
-    for i in range(n_c):
-        for j in range(n_c):
-            k = int(np.searchsorted(deltas, xs[i] - xs[j]))
-            out[:, 4 * i : 4 * i + 4, 4 * j : 4 * j + 4] = _sandwich(rows[i], y_all[k], rows[j])
-    return out
 
 
 @dataclass(frozen=True)
@@ -341,14 +306,57 @@ class Track:
             [x, y, z, spin]: m/(N s) for force-translation, rad/(N m s) for moment-spin, m/(N m s)
             and rad/(N s) for the cross terms.
         """
+        cmap = self.contact_map(offsets_m, angles_rad)
+        return cmap.apply(self.rail_frame(_frequencies(freq_hz), cmap.distances_m))
+
+    def contact_map(self, offsets_m, angles_rad, rail_labels=None) -> ContactMap:
+        """Return the map from :meth:`rail_frame` to the contact mobility of these contact points.
+
+        A geometry evaluated at many frequency sets (a loop's certificate refining its grid) builds
+        it once: ``cmap.apply(track.rail_frame(f, cmap.distances_m))`` is :meth:`contact_mobility`.
+
+        Parameters
+        ----------
+        offsets_m : array_like, shape (n_c, 3)
+            Contact positions relative to P0 of their own rail in the nominal frame (x along the rail,
+            y lateral, z down) [m].
+        angles_rad : array_like, shape (n_c,)
+            Contact angles theta about x [rad].
+        rail_labels : sequence, optional
+            Rail of each contact; contacts on different rails do not couple (thesis eq. 7.9). Default:
+            one rail.
+
+        Returns
+        -------
+        ContactMap
+            :class:`~loopsqueal.rail.contact_map.ContactMap` of the contact rows (cross-section offset
+            ``(0, l2_i, l3_i)`` and angle ``theta_i``) and positions ``x_i = l1_i``.
+        """
         offsets = require_array("offsets_m", offsets_m, shape=(None, 3))
         n_c = offsets.shape[0]
         if n_c == 0:
             raise InputError("offsets_m has no rows: expected at least one contact point")
         angles = require_array("angles_rad", angles_rad, shape=(n_c,))
-        f = _frequencies(freq_hz)
         rows = [contact_transformation((0.0, offsets[i, 1], offsets[i, 2]), angles[i]) for i in range(n_c)]
-        return assemble_contact_mobility(f, offsets[:, 0], rows, lambda f_, d: self._mobilities(f_, d)[1])
+        return ContactMap(offsets[:, 0], rows, rail_labels)
+
+    def rail_frame(self, freq_hz, distances_m) -> np.ndarray:
+        """Return the rail-frame mobility ``Y_0(x, f)`` at the head top, shape (m, n, 6, 6).
+
+        Parameters
+        ----------
+        freq_hz : array_like, shape (n,)
+            Frequencies [Hz], > 0.
+        distances_m : array_like, shape (m,)
+            Response position minus force position along the rail [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, n, 6, 6), complex
+            DOF order [ux, uy, uz, rx, ry, rz]; m/(N s), rad/(N m s), and m/(N m s) or rad/(N s) for
+            the cross terms.
+        """
+        return self._mobilities(freq_hz, distances_m)[1]
 
     def contact_frd(self, freq_hz, offsets_m, angles_rad):
         """Return :meth:`contact_mobility` as a ``control.FrequencyResponseData`` (omega = 2 pi f).

@@ -72,6 +72,7 @@ class TrackBlock:
     rail_ids: tuple | None = None
     name: str = "rail"
     _fits: dict = field(init=False, repr=False, compare=False, default_factory=dict)
+    _map: list = field(init=False, repr=False, compare=False, default_factory=list)
 
     def __post_init__(self):
         if not callable(getattr(self.track, "contact_mobility", None)):
@@ -157,7 +158,22 @@ class TrackBlock:
             Velocity per force applied to the rail [m/(N s); spin in rad, N m].
         """
         f = require_array("freq_hz", freq_hz, ndim=1, positive=True)
+        cmap = self._contact_map()
+        if cmap is not None:
+            return cmap.apply(self.track.rail_frame(f, cmap.distances_m))
         return np.asarray(self._laid().contact_mobility(f, self.offsets_m, self.angles_rad), dtype=complex)
+
+    def _contact_map(self):
+        """The track's map from rail-frame to contact mobility for this geometry (built once), or None
+        for a track that gives only ``contact_mobility`` (:mod:`loopsqueal.rail.contact_map`)."""
+        if not self._map:
+            build = getattr(self.track, "contact_map", None)
+            self._map.append(
+                None
+                if build is None or not callable(getattr(self.track, "rail_frame", None))
+                else build(self.offsets_m, self.angles_rad, self.rail_ids)
+            )
+        return self._map[0]
 
     # ------------------------------------------------------------------ the rational model
     def _rail_label(self) -> np.ndarray:

@@ -34,7 +34,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from loopsqueal.rail.track import Track, assemble_contact_mobility
+from loopsqueal.rail.contact_map import ContactMap
+from loopsqueal.rail.track import Track
 from loopsqueal.validation import InputError, require_array
 
 __all__ = ["TabulatedTrack", "RailFrameTable"]
@@ -294,10 +295,30 @@ class TabulatedTrack:
             contact j.
         """
         f = require_array("freq_hz", freq_hz, ndim=1, positive=True)
+        cmap = self.contact_map(offsets_m, angles_rad)
+        return cmap.apply(self.rail_frame(f, cmap.distances_m))
+
+    def contact_map(self, offsets_m, angles_rad, rail_labels=None) -> ContactMap:
+        """Return the map from :meth:`rail_frame` to the contact mobility, as :meth:`Track.contact_map`.
+
+        Parameters
+        ----------
+        offsets_m : array_like, shape (n_c, 3)
+            Contact positions relative to P0 of their own rail in the nominal frame [m].
+        angles_rad : array_like, shape (n_c,)
+            Contact angles theta about x [rad].
+        rail_labels : sequence, optional
+            Rail of each contact; contacts on different rails do not couple. Default: one rail.
+
+        Returns
+        -------
+        ContactMap
+            ``cmap.apply(table.rail_frame(f, cmap.distances_m))`` is :meth:`contact_mobility`.
+        """
         offsets = np.asarray(offsets_m, dtype=float).reshape(-1, 3)
         angles = np.asarray(angles_rad, dtype=float).reshape(offsets.shape[0])
         rows = [self._contact_rows(o, a) for o, a in zip(offsets, angles, strict=True)]
-        return assemble_contact_mobility(f, offsets[:, 0], rows, self.rail_frame)
+        return ContactMap(offsets[:, 0], rows, rail_labels)
 
     def transfer_mobility(self, freq_hz, distance_m: float) -> np.ndarray:
         """Return the exact :meth:`Track.transfer_mobility` (what the rational fits read).
