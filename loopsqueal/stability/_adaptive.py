@@ -21,6 +21,12 @@ Why the constants are safe:
   crossings of modulus below 0.5 (:data:`~._crossings.REFINE_MIN_MODULUS`); such crossings are still
   reported, to interpolation accuracy. The gain margin, whose critical gains are ``1 / mu`` for any real
   ``mu``, floors at a small size instead (:data:`~.margins._GAIN_FLOOR`).
+* When only the crossings beyond a value ``c`` are wanted (``axis_beyond``: the studies keep the
+  crossings beyond +1 and nothing else), the size is also at least the distance ``R`` to the ray
+  ``[c, +inf)``: a locus moving by at most ``R / 2`` stays ``R / 2`` away from it, the floor's argument
+  with the ray in place of the circle of radius 0.75. The loci left of ``Re lambda = c / 2`` are then
+  resolved only as far as they could reach the ray; crossings of the real axis there are not certified
+  (the studies keep none of them).
 
 On a fixed grid (frequency data: nothing to refine) :func:`coarse_bands` names the bands where the
 criterion fails, for a warning.
@@ -56,18 +62,40 @@ ABSOLUTE_FLOOR = 0.5
 MAX_ROUNDS = 14
 
 
-def _pair_tests(a, b, floor: float, beyond: float | None = None):
+def _sizes(x, floor: float, beyond: float | None):
+    """The size each eigenvalue's move is measured against: ``max(|x|, floor)``, and with ``beyond``
+    at least the distance to the ray ``[beyond, +inf)`` of the real axis (:func:`_pair_tests`)."""
+    size = np.maximum(np.abs(x), floor)
+    if beyond is None:
+        return size
+    to_ray = np.where(x.real >= beyond, np.abs(x.imag), np.abs(x - beyond))
+    return np.maximum(size, to_ray)
+
+
+def _pair_tests(a, b, floor: float, beyond: float | None = None, *, near_axis: bool = True):
     """Relative steps and near-axis passes of intervals with end eigenvalues ``a``, ``b`` (k, m).
 
-    One distance matrix serves both tests. The steps are :func:`locus_steps`'. The passes (None when
-    ``beyond`` is) say which intervals may hide two crossings of the real axis beyond ``beyond``: an
-    eigenvalue whose move over the interval (the distance ``d`` to the nearest eigenvalue at the other
-    end) exceeds its distance to the real axis at an end, on the same side of the axis at both ends and
-    within ``d`` of the axis right of ``beyond``, can dip across the axis and back inside the interval
-    -- two crossings and no sign change to bracket them. The relative-step test cannot see this (a
-    locus near ``|lambda| = 1`` may move by 0.5 in an interval), so :func:`refine_grid` bisects such
-    intervals too until the move is smaller than the distance to the axis (Sirio, tread contact, case
-    105: two crossings beyond +1, 11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
+    One distance matrix serves both tests. The steps are :func:`locus_steps`': each eigenvalue's move
+    (the distance ``d`` to the nearest eigenvalue at the other end) relative to its size.
+
+    With ``beyond`` only the crossings of the real axis beyond ``beyond`` are wanted (the studies:
+    +1), and two things change:
+
+    * the size of an eigenvalue is at least its distance ``R`` to the ray ``[beyond, +inf)``: a locus
+      that moves by at most ``R / 2`` stays ``R / 2`` away from the ray, so the interval cannot hold a
+      wanted crossing, whatever the locus does elsewhere -- the floor's argument (module docstring)
+      with the ray in place of the unit circle. It relaxes the test only where ``R`` exceeds
+      ``|lambda|``: left of ``Re lambda = beyond / 2``, where the small loci near the origin and left of
+      it would otherwise be resolved for crossings no criterion keeps (9 % fewer points on the
+      Sprinter study);
+    * the passes (``near_axis``; None without ``beyond``) say which intervals may hide two crossings
+      of the real axis beyond ``beyond``: an eigenvalue whose move ``d`` exceeds its distance to the
+      real axis at an end, on the same side of the axis at both ends and within ``d`` of the axis right
+      of ``beyond``, can dip across the axis and back inside the interval -- two crossings and no sign
+      change to bracket them. The relative-step test cannot see this (a locus near ``|lambda| = 1`` may
+      move by 0.5 in an interval), so :func:`refine_grid` bisects such intervals too until the move is
+      smaller than the distance to the axis (Sirio, tread contact, case 105: two crossings beyond +1,
+      11 Hz apart between 2288 and 2300 Hz, inside one 50 Hz interval).
 
     No test on the two ends sees a dip after which the locus returns to where it was (a whole
     resonance circle between two points): that is what the density of the seed grid is for.
@@ -75,9 +103,9 @@ def _pair_tests(a, b, floor: float, beyond: float | None = None):
     dist = np.abs(a[:, :, None] - b[:, None, :])  # (k, m left, m right)
     d_ab, d_ba = dist.min(axis=2), dist.min(axis=1)
     steps = np.maximum(
-        (d_ab / np.maximum(np.abs(a), floor)).max(axis=1), (d_ba / np.maximum(np.abs(b), floor)).max(axis=1)
+        (d_ab / _sizes(a, floor, beyond)).max(axis=1), (d_ba / _sizes(b, floor, beyond)).max(axis=1)
     )
-    if beyond is None:
+    if beyond is None or not near_axis:
         return steps, None
     passes = np.zeros(a.shape[0], dtype=bool)
     for x, y, d, j in ((a, b, d_ab, dist.argmin(axis=2)), (b, a, d_ba, dist.argmin(axis=1))):
@@ -89,7 +117,7 @@ def _pair_tests(a, b, floor: float, beyond: float | None = None):
     return steps, passes
 
 
-def locus_steps(eigenvalues, floor: float) -> np.ndarray:
+def locus_steps(eigenvalues, floor: float, beyond: float | None = None) -> np.ndarray:
     """Largest relative move per interval of the eigenvalues, shape (n_freq - 1,).
 
     The move of the set is measured without tracking, as the Hausdorff distance between the
@@ -103,6 +131,9 @@ def locus_steps(eigenvalues, floor: float) -> np.ndarray:
         Eigenvalues at each frequency, in any order.
     floor : float
         Size below which an eigenvalue's move is measured against ``floor`` [-].
+    beyond : float, optional
+        Only crossings of the real axis beyond this value are wanted: sizes are at least the distance
+        to the ray ``[beyond, +inf)`` (:func:`_pair_tests`). None: every crossing.
 
     Returns
     -------
@@ -112,7 +143,7 @@ def locus_steps(eigenvalues, floor: float) -> np.ndarray:
     ev = np.asarray(eigenvalues)
     if ev.shape[0] < 2 or ev.shape[1] == 0:
         return np.zeros(max(ev.shape[0] - 1, 0))
-    return _pair_tests(ev[:-1], ev[1:], floor)[0]
+    return _pair_tests(ev[:-1], ev[1:], floor, beyond, near_axis=False)[0]
 
 
 #: Bisection rounds of the near-axis test (:func:`_pair_tests`): 1/64 of a seed interval at most.
@@ -138,8 +169,10 @@ def refine_grid(
     floor : float
         Size floor of the relative step (module docstring).
     axis_beyond : float, optional
-        Also bisect, for :data:`AXIS_ROUNDS` rounds at most, the intervals where an eigenvalue passes
-        the real axis beyond this value closer than it moves (:func:`_pair_tests`); None: not.
+        Only the crossings of the real axis beyond this value are wanted (:func:`_pair_tests`): the
+        sizes are at least the distance to the ray beyond it, and the intervals where an eigenvalue
+        passes the real axis beyond it closer than it moves are bisected too, for
+        :data:`AXIS_ROUNDS` rounds at most. None: every crossing is resolved.
 
     Returns
     -------
@@ -176,11 +209,11 @@ def refine_grid(
         new_f.append(mf)
         new_m.append(mm)
         new_e.append(me)
-        beyond = axis_beyond if round_ < AXIS_ROUNDS - 1 else None
-        left, pass_l = _pair_tests(le, me, floor, beyond)
-        right, pass_r = _pair_tests(me, re, floor, beyond)
+        near_axis = round_ < AXIS_ROUNDS - 1
+        left, pass_l = _pair_tests(le, me, floor, axis_beyond, near_axis=near_axis)
+        right, pass_r = _pair_tests(me, re, floor, axis_beyond, near_axis=near_axis)
         bl, br = left > MAX_RELATIVE_STEP, right > MAX_RELATIVE_STEP
-        if beyond is not None:
+        if pass_l is not None:
             bl |= pass_l
             br |= pass_r
         lf, le, rf, re = (
@@ -198,14 +231,17 @@ def refine_grid(
         ev = np.concatenate([ev, *new_e])
         order = np.argsort(f, kind="stable")
         f, mats, ev = f[order], mats[order], ev[order]
-        worst = float(locus_steps(ev, floor).max(initial=0.0))
+        worst = float(locus_steps(ev, floor, axis_beyond).max(initial=0.0))
     return f, mats, ev, worst
 
 
-def coarse_bands(freq_hz, eigenvalues, floor: float = ABSOLUTE_FLOOR) -> list[tuple[float, float]]:
-    """Merged bands [Hz] of a fixed grid whose intervals move an eigenvalue by more than allowed."""
+def coarse_bands(
+    freq_hz, eigenvalues, floor: float = ABSOLUTE_FLOOR, beyond: float | None = None
+) -> list[tuple[float, float]]:
+    """Merged bands [Hz] of a fixed grid whose intervals move an eigenvalue by more than allowed
+    (:func:`locus_steps` with ``floor`` and ``beyond``)."""
     f = np.asarray(freq_hz, dtype=float)
-    bad = np.flatnonzero(locus_steps(eigenvalues, floor) > MAX_RELATIVE_STEP)
+    bad = np.flatnonzero(locus_steps(eigenvalues, floor, beyond) > MAX_RELATIVE_STEP)
     bands: list[list[float]] = []
     for i in bad:
         if bands and bands[-1][1] >= f[i]:
@@ -219,8 +255,9 @@ def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR, axis_beyond: float | 
     """Return ``src`` on a grid that resolves its loci, with ``src.certificate`` set (once).
 
     With a model behind ``src`` the grid is refined (:func:`refine_grid`, with ``axis_beyond`` passed
-    on: the studies pass 1 so that no pair of crossings beyond +1 hides in one interval); on a fixed
-    grid the bands it fails to resolve are listed. ``certificate``: ``refined`` (bool), ``points``,
+    on: the studies pass 1, they keep only crossings beyond +1, and no pair of them may hide in one
+    interval); on a fixed grid the bands it fails to resolve are listed (for ``axis_beyond`` too).
+    ``certificate``: ``refined`` (bool), ``points``,
     ``max_relative_step`` (the criterion's worst interval; <= ``MAX_RELATIVE_STEP`` when resolved),
     ``resolved`` (bool) and ``coarse_bands_hz`` (the unresolved bands, [(lo, hi)]).
     """
@@ -234,13 +271,13 @@ def resolved_source(src, *, floor: float = ABSOLUTE_FLOOR, axis_beyond: float | 
         )
         out = OpenLoopSource(f, q, src.evaluate, src.q_at_infinity)
         out._eigenvalues = ev
-        bands = coarse_bands(f, ev, floor) if worst > MAX_RELATIVE_STEP else []
+        bands = coarse_bands(f, ev, floor, axis_beyond) if worst > MAX_RELATIVE_STEP else []
         refined = True
     else:
         out, ev = src, src.eigenvalues
-        steps = locus_steps(ev, floor)
+        steps = locus_steps(ev, floor, axis_beyond)
         worst = float(steps.max(initial=0.0))
-        bands = coarse_bands(src.freq_hz, ev, floor)
+        bands = coarse_bands(src.freq_hz, ev, floor, axis_beyond)
         refined = False
     out.certificate = {
         "refined": refined,

@@ -110,3 +110,49 @@ def test_min_crossing_value_keeps_every_crossing_beyond_it(seed):
     got = np.sort(beyond.crossing_freq_hz[beyond.crossing_value > 1.0])
     np.testing.assert_array_equal(got, ref)  # same grid, same brackets, same root-finding
     assert beyond.crossing_freq_hz.size <= every.crossing_freq_hz.size
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_studies_certificate_finds_every_crossing_beyond_one_of_a_ten_times_finer_grid(seed):
+    # The studies' certificate (axis_beyond=1: sizes at least the distance to the ray [1, +inf), the
+    # near-axis test) resolves the loci only as far as they can reach the ray. Reference: the same loci
+    # on the ten times finer grid of the test above; every crossing beyond +1 there must be found, at
+    # the same frequency (1e-4 relative: the reference's interpolation error, as above).
+    from loopsqueal.stability._adaptive import resolved_source
+    from loopsqueal.stability._source import as_source
+
+    loop = random_loop(seed)
+    band = (0.0, 1.5 * loop.wheel_freq_hz.max())
+    seed_grid = mode_aware_grid(loop, band)
+    studies = resolved_source(as_source(loop, seed_grid, band), axis_beyond=1.0)
+    assert studies.certificate["resolved"]
+    found = characteristic_loci_response(studies, min_crossing_value=1.0)
+    fine_f = mode_aware_grid(loop, band, points_per_mode=160, background_points=4000)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ResolutionWarning)
+        fine = characteristic_loci_response(loop.response(fine_f))
+    for f in fine.crossing_freq_hz[fine.crossing_value > 1.0]:
+        assert np.min(np.abs(found.crossing_freq_hz - f)) <= 1e-4 * f, f
+
+
+def _left_circle(f_hz):
+    """A 1x1 "Q" circling left of 0: ``-0.6 + 0.5 exp(j 2 pi (f - 1000) / 50)`` (one turn per 50 Hz)."""
+    f = np.asarray(f_hz, dtype=float)
+    return (-0.6 + 0.5 * np.exp(2j * np.pi * (f - 1000.0) / 50.0))[:, None, None]
+
+
+def test_ray_sizes_relax_the_test_only_where_the_ray_is_further_than_the_origin():
+    # Closed form: the circle's modulus is 0.1-1.1 (sizes 0.5-1.1 with the floor), its distance to the
+    # ray [1, +inf) 1.1-2.1. A seed step of 5 Hz moves it by 2 * 0.5 sin(pi / 10) = 0.309: more than
+    # half its size where |lambda| < 0.62, less than half its distance to the ray everywhere.
+    from loopsqueal.stability._adaptive import locus_steps, refine_grid
+
+    seed = np.arange(900.0, 1100.0 + 1e-9, 5.0)
+    ev = _left_circle(seed)[:, :, 0]
+    assert locus_steps(ev, 0.5).max() > 0.5 >= locus_steps(ev, 0.5, beyond=1.0).max()
+    f_all = refine_grid(seed, _left_circle(seed), _left_circle)[0]
+    f_ray, _, _, worst = refine_grid(seed, _left_circle(seed), _left_circle, axis_beyond=1.0)
+    assert f_ray.size == seed.size < f_all.size and worst <= 0.5
+    # a circle right of Re = 1/2 (centre 1.1) is nearer the ray than the origin everywhere: the same test
+    near = ev + 1.7
+    np.testing.assert_array_equal(locus_steps(near, 0.5, beyond=1.0), locus_steps(near, 0.5))
