@@ -75,10 +75,10 @@ CRITERIA = ("poles", "max-eig", "loci")
 #: points per resonance, spaced uniformly in resonance phase (the peak and both flanks of every
 #: resonance the grid knows of sampled), and a uniform background. The refinement
 #: (:func:`~loopsqueal.stability._adaptive.refine_grid`) then adds points wherever an eigenvalue moves by
-#: more than half its size, and -- ``axis_beyond=1``: the rows keep only crossings beyond +1 -- where it
-#: moves by more than half its distance to the ray [1, +inf) (it relaxes the test left of
-#: ``Re lambda = 1/2``) and wherever a locus passes the real axis beyond +1 closer than it moves (two
-#: crossings could hide in such an interval). The analysis functions' default
+#: more than half its size -- with ``axis_beyond=1`` (the rows keep only crossings beyond +1) the size is
+#: at least its distance to the ray [1, +inf), which relaxes the test left of ``Re lambda = 1/2`` --
+#: and wherever a locus passes the real axis beyond +1 closer than it moves (two crossings could hide
+#: in such an interval). The analysis functions' default
 #: grid (16 points per resonance) spends most of its points on resonances whose circles in the
 #: eigenvalue plane are far smaller than that. The background stays as dense as theirs: it is what
 #: samples the resonances the grid does not know of -- the spring-held modes shifted by a flexible
