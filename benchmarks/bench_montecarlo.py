@@ -96,7 +96,8 @@ def bench(name: str, n: int, wheel_dir, tmp: Path, unit: float) -> None:
 
 
 def bench_cli(name: str, tmp: Path, unit: float | None = None) -> float:
-    """Wall time [s] of ``loopsqueal run NAME`` (450 cases, 2 workers, start-up included); prints it.
+    """Wall time [s] of ``loopsqueal run NAME`` (450 cases, 2 workers, start-up included); prints it,
+    and the study time (the cases' run, as issue 15 measures it) in reference units.
 
     The reference unit is measured right before and right after the run and the ratio taken to their
     mean: this machine's speed drifts by up to 1.7x under sustained load (the unit measured every few
@@ -115,9 +116,15 @@ def bench_cli(name: str, tmp: Path, unit: float | None = None) -> float:
     wall = time.perf_counter() - t0
     after = reference_unit(1)
     mean = 0.5 * (before + after)
+    import json
+
+    # the study time of issue 15's ratio: the run of the cases (summary.json's elapsed_s), without the
+    # command's start-up, the plot and the report
+    study = float(json.loads((out / "summary.json").read_text(encoding="utf-8"))["elapsed_s"])
     print(
-        f"loopsqueal run {name:30s} {wall:6.1f} s wall = {wall / mean:4.1f} units "
-        f"(unit {before:.2f} s before, {after:.2f} s after)",
+        f"loopsqueal run {name:30s} study {study:5.1f} s = {study / mean:4.1f} units; {wall:5.1f} s wall "
+        f"with start-up and outputs = {wall / mean:4.1f} units (unit {before:.2f} s before, {after:.2f} s "
+        "after)",
         flush=True,
     )
     return wall

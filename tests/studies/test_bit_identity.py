@@ -26,10 +26,10 @@ def test_one_blas_thread_inside_every_chunk(one_contact_case):
     """Inside the in-process executor (--workers 1), under a process whose BLAS runs two threads."""
     from threadpoolctl import threadpool_info, threadpool_limits
 
-    import loopsqueal.studies.montecarlo as mc
+    import loopsqueal.studies.executors as ex
 
     seen = []
-    real = mc.chunk_task
+    real = ex.chunk_task
 
     def probe(*args, **kwargs):
         seen.append({i["filepath"]: i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"})
@@ -38,7 +38,7 @@ def test_one_blas_thread_inside_every_chunk(one_contact_case):
     import scipy.linalg  # noqa: F401 - both BLAS libraries loaded, so both are set to two threads
 
     with threadpool_limits(limits=2, user_api="blas"), pytest.MonkeyPatch.context() as mp:
-        mp.setattr(mc, "chunk_task", probe)
+        mp.setattr(ex, "chunk_task", probe)
         run_study(one_contact_case, 2, seed=0, workers=1, chunk_size=1)
     assert len(seen) == 2 and all(set(s.values()) == {1} for s in seen), seen
 
