@@ -190,16 +190,19 @@ def refine_grid(
     if ev.shape[0] < 2 or ev.shape[1] == 0:
         return f, mats, ev, 0.0
     steps, passes = _pair_tests(ev[:-1], ev[1:], floor, axis_beyond)
-    worst = float(steps.max(initial=0.0))
     fails = steps > MAX_RELATIVE_STEP
     if passes is not None:
         fails |= passes
+    # the largest step of the final grid, kept as the intervals are settled (each final interval is
+    # tested once, where it is made: no pass over the whole grid at the end)
+    worst = float(steps[~fails].max(initial=0.0))
     bad = np.flatnonzero(fails)
-    # failing intervals as (left f, left eigenvalues, right f, right eigenvalues)
-    lf, le, rf, re = f[bad], ev[bad], f[bad + 1], ev[bad + 1]
+    # failing intervals as (left f, left eigenvalues, right f, right eigenvalues, their steps)
+    lf, le, rf, re, ls = f[bad], ev[bad], f[bad + 1], ev[bad + 1], steps[bad]
     new_f, new_m, new_e = [], [], []
     for round_ in range(max_rounds):
         keep = rf - lf > 1e-12 * rf
+        worst = max(worst, float(ls[~keep].max(initial=0.0)))  # too narrow to bisect: final as they are
         lf, le, rf, re = lf[keep], le[keep], rf[keep], re[keep]
         if lf.size == 0:
             break
@@ -216,22 +219,21 @@ def refine_grid(
         if pass_l is not None:
             bl |= pass_l
             br |= pass_r
-        lf, le, rf, re = (
+        worst = max(worst, float(left[~bl].max(initial=0.0)), float(right[~br].max(initial=0.0)))
+        lf, le, rf, re, ls = (
             np.concatenate([lf[bl], mf[br]]),
             np.concatenate([le[bl], me[br]]),
             np.concatenate([mf[bl], rf[br]]),
             np.concatenate([me[bl], re[br]]),
+            np.concatenate([left[bl], right[br]]),
         )
-        worst = float(max(left.max(initial=0.0), right.max(initial=0.0)))
-    if lf.size == 0 and new_f:
-        worst = min(worst, MAX_RELATIVE_STEP)
+    worst = max(worst, float(ls.max(initial=0.0)))  # the rounds ran out: what still fails is final
     if new_f:
         f = np.concatenate([f, *new_f])
         mats = np.concatenate([mats, *new_m])
         ev = np.concatenate([ev, *new_e])
         order = np.argsort(f, kind="stable")
         f, mats, ev = f[order], mats[order], ev[order]
-        worst = float(locus_steps(ev, floor, axis_beyond).max(initial=0.0))
     return f, mats, ev, worst
 
 

@@ -156,3 +156,21 @@ def test_ray_sizes_relax_the_test_only_where_the_ray_is_further_than_the_origin(
     # a circle right of Re = 1/2 (centre 1.1) is nearer the ray than the origin everywhere: the same test
     near = ev + 1.7
     np.testing.assert_array_equal(locus_steps(near, 0.5, beyond=1.0), locus_steps(near, 0.5))
+
+
+@pytest.mark.parametrize("beyond", [None, 1.0])
+@pytest.mark.parametrize("rounds", [14, 3])
+def test_refined_grid_reports_the_largest_step_of_its_final_grid(beyond, rounds):
+    # refine_grid keeps the largest step as it settles the intervals, without a pass over the final
+    # grid. Reference: locus_steps over the grid it returns, computed afresh; equal bit for bit (the
+    # same formula on the same end eigenvalues), also when the rounds run out (3) before it is resolved.
+    from loopsqueal.stability._adaptive import locus_steps, refine_grid
+
+    for seed in range(4):
+        loop = random_loop(seed)
+        band = (0.0, 1.5 * loop.wheel_freq_hz.max())
+        grid = mode_aware_grid(loop, band, points_per_mode=4, background_points=100)
+        f, q, ev, worst = refine_grid(
+            grid, loop.open_loop(grid), loop.open_loop, axis_beyond=beyond, max_rounds=rounds
+        )
+        assert worst == locus_steps(ev, 0.5, beyond).max()
