@@ -239,11 +239,14 @@ def require_array(
             raise InputError(f"{name} has shape {arr.shape}: expected shape {want}")
     elif ndim is not None and arr.ndim != ndim:
         raise InputError(f"{name} has {arr.ndim} dimension(s) (shape {arr.shape}): expected {ndim}")
-    if finite and not np.all(np.isfinite(arr)):
+    # the checks run on every call of the numerical hot paths (a study evaluates its loop ~20 times per
+    # case, the time domain its contact law twice per step): array methods, without the dispatch of
+    # the module functions
+    if finite and not np.isfinite(arr).all():
         raise InputError(f"{name} = {_show(value)}: expected finite numbers (no NaN or infinity)")
-    if positive and not np.all(arr > 0):
+    if positive and not (arr > 0).all():
         raise InputError(f"{name} = {_show(value)}: expected every entry > 0")
-    if nonnegative and not np.all(arr >= 0):
+    if nonnegative and not (arr >= 0).all():
         raise InputError(f"{name} = {_show(value)}: expected every entry >= 0")
     return arr
 

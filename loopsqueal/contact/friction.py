@@ -181,8 +181,8 @@ class FallingFriction:
         g = np.abs(require_array("gamma", gamma))
         if not self.falls:
             return np.ones_like(g)
-        with np.errstate(divide="ignore"):
-            expo = np.exp(-self.saturation / np.where(g > 0.0, g, 1.0))
+        # no division by zero to silence: g = 0 divides 1 (this runs at every time step of a simulation)
+        expo = np.exp(-self.saturation / np.where(g > 0.0, g, 1.0))
         return 1.0 - self.falling_ratio * np.where(g > 0.0, expo, 0.0)
 
     def dtau(self, gamma) -> np.ndarray:

@@ -39,6 +39,7 @@ __all__ = ["LinearContactLaw", "NonlinearContactLaw", "FrictionLawSpec"]
 
 _FLOOR = np.array([1e-7, 1e-7, 1e-5])  # creepage step floors as in contact/linearise.py
 _REL = 1e-3
+_UNIT_STEPS = np.eye(3)  # rows 1-3 of the Jacobian's stencil step one creepage each
 
 
 @dataclass(frozen=True)
@@ -259,19 +260,21 @@ class NonlinearContactLaw:
             for sf in self._surfaces
         ]
 
+    def _contact_mu(self, c: int, gamma, load):
+        """mu at creepage rows ``gamma`` (k, 3) and loads (k,) > 0 of contact ``c``."""
+        if self.specs[c] is None:
+            return np.zeros_like(gamma)
+        if self._surfaces[c] is not None:
+            return self._surfaces[c].mu(gamma, load)
+        patch = patch_at_load(self._a1[c], self._b1[c], self._g[c], self._coef[c], load)
+        return np.atleast_2d(self.specs[c].model.mu(gamma, patch))
+
     def _mu(self, gamma, load, which):
         """mu at creepage rows ``gamma`` (k, 3), loads (k,) > 0, for contacts ``which`` (k,)."""
         out = np.empty_like(gamma)
         for c in np.unique(which):
             sel = which == c
-            if self.specs[c] is None:
-                out[sel] = 0.0
-                continue
-            if self._surfaces[c] is not None:
-                out[sel] = self._surfaces[c].mu(gamma[sel], load[sel])
-                continue
-            patch = patch_at_load(self._a1[c], self._b1[c], self._g[c], self._coef[c], load[sel])
-            out[sel] = np.atleast_2d(self.specs[c].model.mu(gamma[sel], patch))
+            out[sel] = self._contact_mu(int(c), gamma[sel], load[sel])
         return out
 
     def normal_load(self, y: np.ndarray) -> np.ndarray:
@@ -321,15 +324,13 @@ class NonlinearContactLaw:
         h_load = _REL * np.maximum(load, 1e-3 * self.n0)
         stencil_g = np.repeat(gam[:, None, :], 5, axis=1)
         stencil_n = np.repeat(load[:, None], 5, axis=1)
-        for j in range(3):
-            stencil_g[:, 1 + j, j] += h[:, j]
+        stencil_g[:, 1:4] += h[:, None, :] * _UNIT_STEPS  # rows 1-3: one creepage stepped each
         stencil_n[:, 4] += h_load
-        which = np.repeat(np.arange(n_c), 5)
-        ok = np.repeat(in_contact, 5)
-        mu = np.zeros((n_c * 5, 3))
-        if ok.any():
-            mu[ok] = self._mu(stencil_g.reshape(-1, 3)[ok], stencil_n.reshape(-1)[ok], which[ok])
-        mu = mu.reshape(n_c, 5, 3)
+        # each contact's five rows at once (the surface of a contact in one call, no row masks: this
+        # runs once or twice per time step)
+        mu = np.zeros((n_c, 5, 3))
+        for c in np.flatnonzero(in_contact):
+            mu[c] = self._contact_mu(c, stencil_g[c], stencil_n[c])
         ft = stencil_n[:, :, None] * mu  # (n_c, 5, 3)
         u = np.zeros((n_c, 4))
         u[:, :3] = ft[:, 0] - self.f0

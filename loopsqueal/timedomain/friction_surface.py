@@ -275,7 +275,7 @@ class FastsimSurface:
         if self._corr is not None:
             xi0, d0, g0, width = self._corr
             d = xi - xi0
-            w = np.exp(-0.5 * np.sum((d / width) ** 2, axis=1))
+            w = np.exp(-0.5 * ((d / width) ** 2).sum(axis=1))
             t = t + w[:, None] * (d0 + d @ g0.T)
         return t
 
@@ -298,7 +298,7 @@ class FastsimSurface:
             ``T(xi)``.
         """
         xi = np.atleast_2d(np.asarray(xi, float))
-        ratio = np.max(np.abs(xi) / self._lim, axis=1)
+        ratio = (np.abs(xi) / self._lim).max(axis=1)
         outside = ratio > 1.0
         if outside.any():
             xi = xi.copy()
@@ -323,7 +323,9 @@ class FastsimSurface:
             ``[F1/N, F2/N, M6/N]`` [-, -, m].
         """
         gamma = np.atleast_2d(np.asarray(creepage, float))
-        load = np.broadcast_to(np.asarray(load_n, float), gamma.shape[:1])
+        load = np.asarray(load_n, float)
+        if load.shape != gamma.shape[:1]:
+            load = np.broadcast_to(load, gamma.shape[:1])
         xi, s, bound = self._normalise(gamma, load)
         t = self.unit_forces(xi)
         mu = t * bound[:, None]
