@@ -33,6 +33,7 @@ from loopsqueal.contact.creep_force import FastsimCreepForce
 from loopsqueal.contact.hertz import hertz_contact, hertz_semi_axes, shear_modulus
 from loopsqueal.contact.kalker import kalker_coefficients
 from loopsqueal.timedomain.friction_surface import DEFAULT_NODES, FastsimSurface, patch_at_load
+from loopsqueal.timedomain.surface_stack import SurfaceStack
 from loopsqueal.validation import InputError, require_array, require_positive
 
 __all__ = ["LinearContactLaw", "NonlinearContactLaw", "FrictionLawSpec"]
@@ -260,6 +261,14 @@ class NonlinearContactLaw:
             for sf in self._surfaces
         ]
 
+    def _surface_stack(self):
+        """Every contact's FASTSIM surface as one evaluation (:mod:`.surface_stack`; built on first use),
+        or None when a contact has none or their knots differ."""
+        if "_stack" not in self.__dict__:
+            ok = SurfaceStack.compatible(self._surfaces)
+            self._stack = SurfaceStack(self._surfaces) if ok else None
+        return self._stack
+
     def _contact_mu(self, c: int, gamma, load):
         """mu at creepage rows ``gamma`` (k, 3) and loads (k,) > 0 of contact ``c``."""
         if self.specs[c] is None:
@@ -328,19 +337,24 @@ class NonlinearContactLaw:
         stencil_n[:, 4] += h_load
         # each contact's five rows at once (the surface of a contact in one call, no row masks: this
         # runs once or twice per time step)
-        mu = np.zeros((n_c, 5, 3))
-        for c in np.flatnonzero(in_contact):
-            mu[c] = self._contact_mu(c, stencil_g[c], stencil_n[c])
+        stack = self._surface_stack()
+        if stack is not None and in_contact.all():
+            mu = stack.mu(stencil_g, stencil_n)
+        else:
+            mu = np.zeros((n_c, 5, 3))
+            for c in np.flatnonzero(in_contact):
+                mu[c] = self._contact_mu(c, stencil_g[c], stencil_n[c])
         ft = stencil_n[:, :, None] * mu  # (n_c, 5, 3)
         u = np.zeros((n_c, 4))
         u[:, :3] = ft[:, 0] - self.f0
         u[:, 3] = load - self.n0
         jac = np.zeros((n_c, 4, 4))
-        for j in range(3):
-            jac[:, :3, j] = (ft[:, 1 + j] - ft[:, 0]) / (h[:, j : j + 1] * self.v0)
+        # column j: (ft[:, 1 + j] - ft[:, 0]) / (h_j V0), all three at once
+        jac[:, :3, :3] = np.swapaxes((ft[:, 1:4] - ft[:, :1]) / (h[:, :, None] * self.v0), 1, 2)
         # dN/d delta = k_H sqrt(1 + delta/delta0) = k_H (N/N0)^(1/3)
         dn_ddelta = np.where(in_contact, self.kh * np.cbrt(load / self.n0), 0.0)
         jac[:, :3, 3] = (ft[:, 4] - ft[:, 0]) / h_load[:, None] * dn_ddelta[:, None]
         jac[:, 3, 3] = dn_ddelta
-        jac[~in_contact, :3, :] = 0.0
+        if not in_contact.all():
+            jac[~in_contact, :3, :] = 0.0
         return u, jac
