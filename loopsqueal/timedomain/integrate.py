@@ -44,10 +44,10 @@ __all__ = ["DiscreteLoop", "discretise_loop", "integrate_loop", "RawHistory"]
 
 def _block_diag(blocks: np.ndarray) -> np.ndarray:
     n_c = blocks.shape[0]
-    out = np.zeros((4 * n_c, 4 * n_c))
-    for c in range(n_c):
-        out[4 * c : 4 * c + 4, 4 * c : 4 * c + 4] = blocks[c]
-    return out
+    out = np.zeros((n_c, 4, n_c, 4))
+    idx = np.arange(n_c)
+    out[idx, :, idx, :] = blocks  # block c on the diagonal, one assignment for all
+    return out.reshape(4 * n_c, 4 * n_c)
 
 
 def _progress_bar(n_steps: int, dt_s: float, enabled):
@@ -272,27 +272,27 @@ def integrate_loop(
             refresh = step % jacobian_every == 0
             r_z, jr_z, u_z = remainder(z, None if refresh else jr)
             res = z - rhs - g1 @ r_z
-            if np.any(np.abs(res) > tol):
+            if (np.abs(res) > tol).any():
                 newton_steps += 1
                 for _ in range(max_newton):
                     dz = np.linalg.solve(eye - g1 @ jr_z, res)
-                    size = np.max(np.abs(res) / tol)
+                    size = (np.abs(res) / tol).max()
                     for _half in range(6):  # backtracking: across a kink a full step can overshoot
                         trial = z - dz
                         r_t, jr_t, u_t = remainder(trial)
                         res_t = trial - rhs - g1 @ r_t
-                        if np.max(np.abs(res_t) / tol) < size:
+                        if (np.abs(res_t) / tol).max() < size:
                             break
                         dz = 0.5 * dz
                     z, r_z, jr_z, u_z, res = trial, r_t, jr_t, u_t, res_t
-                    if not np.any(np.abs(res) > tol):
+                    if not (np.abs(res) > tol).any():
                         break
                 else:
                     unconverged += 1
             x = disc.phi @ x + disc.gamma0 @ r + disc.gamma1 @ r_z
             y, r, jr, u = z, r_z, jr_z, u_z
         if step % record_every == 0:
-            if not np.all(np.isfinite(x)):
+            if not np.isfinite(x).all():
                 raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
             record(k_rec)
             k_rec += 1
