@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import time
 
-__all__ = ["single_thread", "best_of"]
+__all__ = ["single_thread", "best_of", "reference_unit"]
 
 
 def single_thread() -> None:
@@ -22,3 +22,13 @@ def best_of(fn, repeat: int = 3) -> float:
         fn()
         times.append(time.perf_counter() - t0)
     return min(times)
+
+
+def reference_unit(repeat: int = 3) -> float:
+    """Seconds numpy's eigvals takes for 90 000 random complex 6x6 matrices on one core (best of
+    ``repeat``): the reference unit of issue 15, in which figures compare across machines and loads."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    a = rng.standard_normal((90_000, 6, 6)) + 1j * rng.standard_normal((90_000, 6, 6))
+    return best_of(lambda: np.linalg.eigvals(a), repeat)

@@ -35,6 +35,8 @@ from pathlib import Path
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from _timing import reference_unit  # noqa: E402
+
 from loopsqueal.cli.cases import study_cases  # noqa: E402
 from loopsqueal.loop.case import CASE_DIR  # noqa: E402
 from loopsqueal.studies import load_uncertain_case, run_study  # noqa: E402
@@ -62,20 +64,6 @@ def _case_path(name: str, wheel_dir, tmp: Path) -> Path:
 
 
 CRITERIA = ("max-eig", "loci")  # what `loopsqueal run` applies
-
-
-def reference_unit(repeat: int = 3) -> float:
-    """Seconds numpy's eigvals takes for 90 000 random complex 6x6 matrices on one core (best of 3)."""
-    import numpy as np
-
-    rng = np.random.default_rng(0)
-    a = rng.standard_normal((90_000, 6, 6)) + 1j * rng.standard_normal((90_000, 6, 6))
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        np.linalg.eigvals(a)
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def bench(name: str, n: int, wheel_dir, tmp: Path, unit: float) -> None:

@@ -19,6 +19,8 @@ import os
 import time
 from pathlib import Path
 
+from _timing import reference_unit
+
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -62,11 +64,17 @@ def _sirio_cli(duration: float) -> None:
         argv = [sys.executable, "-m", "loopsqueal.cli", "simulate", "sirio-two-contact-inner"]
         argv += ["--duration-s", str(duration), "--json"]
         for what in ("fresh cache", "cache hit"):
+            before = reference_unit(1)
             t0 = time.perf_counter()
             subprocess.run(argv, check=True, env=env, stdout=subprocess.DEVNULL)
+            wall = time.perf_counter() - t0
+            after = reference_unit(1)
+            # in reference units too (bench_montecarlo.py): this machine's speed drifts by up to 2x
+            # under load; the aim, 40 s on the machine of issue 15 (unit 1.78 s), is 22.5 units
             print(
                 f"loopsqueal simulate sirio-two-contact-inner --duration-s {duration:g} ({what}): "
-                f"{time.perf_counter() - t0:6.1f} s wall, load average {os.getloadavg()[0]:.1f}",
+                f"{wall:6.1f} s wall = {wall / (0.5 * (before + after)):5.1f} units (unit {before:.2f} s "
+                f"before, {after:.2f} s after), load average {os.getloadavg()[0]:.1f}",
                 flush=True,
             )
 
