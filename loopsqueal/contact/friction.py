@@ -45,6 +45,7 @@ __all__ = [
     "PerStateFallingFriction",
     "FALLING_CREEPAGE_READINGS",
     "combined_creepage",
+    "falling_factor",
 ]
 
 FALLING_CREEPAGE_READINGS = ("combined", "per-direction")
@@ -68,6 +69,30 @@ def combined_creepage(creepage, mean_semi_axis_m) -> np.ndarray:
     gam = np.asarray(creepage, dtype=float)
     c = np.asarray(mean_semi_axis_m, dtype=float)
     return np.sqrt(gam[..., 0] ** 2 + gam[..., 1] ** 2 + (c * gam[..., 2]) ** 2)
+
+
+def falling_factor(magnitude, falling_ratio, saturation) -> np.ndarray:
+    """Return ``1 - lambda exp(-kappa / |gamma|)`` (1 at 0): :meth:`FallingFriction.tau`'s formula.
+
+    The parameters broadcast against the magnitudes, so contacts of different laws are evaluated at
+    once (the time domain's :mod:`~loopsqueal.timedomain.surface_stack`).
+
+    Parameters
+    ----------
+    magnitude : numpy.ndarray
+        Creepage magnitudes ``|gamma|`` >= 0 [-] (not checked: the callers pass absolute values).
+    falling_ratio, saturation : float or numpy.ndarray
+        lambda [-] and kappa [-], broadcast against ``magnitude``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The factor [-], the broadcast shape.
+    """
+    g = magnitude
+    # no division by zero to silence: g = 0 divides 1 (this runs at every time step of a simulation)
+    expo = np.exp(-saturation / np.where(g > 0.0, g, 1.0))
+    return 1.0 - falling_ratio * np.where(g > 0.0, expo, 0.0)
 
 
 @dataclass(frozen=True)
@@ -181,9 +206,7 @@ class FallingFriction:
         g = np.abs(require_array("gamma", gamma))
         if not self.falls:
             return np.ones_like(g)
-        # no division by zero to silence: g = 0 divides 1 (this runs at every time step of a simulation)
-        expo = np.exp(-self.saturation / np.where(g > 0.0, g, 1.0))
-        return 1.0 - self.falling_ratio * np.where(g > 0.0, expo, 0.0)
+        return falling_factor(g, self.falling_ratio, self.saturation)
 
     def dtau(self, gamma) -> np.ndarray:
         """Return ``d tau / d|gamma|``, ``-lambda kappa / gamma^2 exp(-kappa/|gamma|)`` (0 at 0).
@@ -277,8 +300,7 @@ class PerStateFallingFriction:
         kap = self._expand(self.saturation, g.shape[0])
         if g.ndim == 2:
             lam, kap = lam[:, None], kap[:, None]
-        safe = np.where(g > 0.0, g, 1.0)
-        return 1.0 - lam * np.where(g > 0.0, np.exp(-kap / safe), 0.0)
+        return falling_factor(g, lam, kap)
 
     def coefficient(self, gamma) -> np.ndarray:
         """Return ``mu0 tau(gamma)`` (-), rows as :meth:`tau`.

@@ -10,8 +10,10 @@ spline's knots -- the nodes are uniform in ``q`` on every axis whatever the patc
 (the contacts' coefficients side by side along the outputs) and does every other step of
 :meth:`~.friction_surface.FastsimSurface.mu` on arrays holding all the contacts. Each entry goes
 through the same operations in the same order as there, so the forces are the same to the bit
-(``tests/timedomain/test_surface_stack.py``). The friction law itself (the traction bound, the
-per-direction scale) is still asked of each contact's model: it is the model's to define.
+(``tests/timedomain/test_surface_stack.py``). So does the traction bound when every contact reads a
+Huang or Coulomb law on the combined creepage (``mu0 tau(gamma_c)``, the formula of
+:func:`~loopsqueal.contact.friction.falling_factor`); any other law, and the per-direction scale, are
+asked of each contact's model.
 
 No library evaluates several tensor-product splines of one knot set at once; scipy's ``NdBSpline``
 does, given the coefficients stacked along its trailing (output) axis, which is what is used here.
@@ -22,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import NdBSpline
 
+from loopsqueal.contact.friction import CoulombFriction, FallingFriction, combined_creepage, falling_factor
 from loopsqueal.validation import InputError
 
 __all__ = ["SurfaceStack"]
@@ -54,6 +57,19 @@ class SurfaceStack:
         coef = np.concatenate([sf.spline.c for sf in sfs], axis=-1)  # (n1, n2, n3, 3 n_c)
         self._spline = NdBSpline(first.t, coef, first.k)
         self._per_direction = [sf.model.falling_creepage == "per-direction" for sf in sfs]
+        # the traction bound of every contact at once when each reads its falling law on the combined
+        # creepage and the law is Huang's or Coulomb's (``mu0 tau(gamma_c)``, tau from
+        # contact.friction.falling_factor); other laws are asked contact by contact
+        laws = [sf.model.law for sf in sfs]
+        self._bound_at_once = all(
+            sf.model.falling_creepage == "combined" and type(law) in (FallingFriction, CoulombFriction)
+            for sf, law in zip(sfs, laws, strict=True)
+        )
+        self._mu0 = np.array([float(law.mu0) for law in laws])[:, None]
+        self._lam = np.array([float(law.falling_ratio) for law in laws])[:, None]
+        self._kap = np.array([float(law.saturation) for law in laws])[:, None]
+        self._falls = np.array([bool(law.falls) for law in laws])[:, None]
+        self._rows = np.arange(len(sfs))
 
     @staticmethod
     def compatible(surfaces) -> bool:
@@ -104,9 +120,14 @@ class SurfaceStack:
             )
         s = np.cbrt(load)
         cs = self._c1 * s
-        bound = np.empty_like(load)
-        for c, sf in enumerate(self.surfaces):
-            bound[c] = sf.model.traction_bound(gamma[c], cs[c])
+        if self._bound_at_once:  # FastsimCreepForce.traction_bound of every contact, entry by entry
+            g_c = np.abs(combined_creepage(gamma, cs))
+            tau = np.where(self._falls, falling_factor(g_c, self._lam, self._kap), 1.0)
+            bound = self._mu0 * tau
+        else:
+            bound = np.empty_like(load)
+            for c, sf in enumerate(self.surfaces):
+                bound[c] = sf.model.traction_bound(gamma[c], cs[c])
         xi = gamma / (bound * s)[..., None]
         xi[..., 2] *= s
         ratio = (np.abs(xi) / self._lim).max(axis=-1)
@@ -118,7 +139,7 @@ class SurfaceStack:
                 sf.outside_states += int(outside[c].sum())
         q = np.arcsinh(xi / self._q_scale) / self._q_beta
         every = self._spline(q.reshape(n_c * k, 3)).reshape(n_c, k, n_c, 3)
-        t = every[np.arange(n_c), :, np.arange(n_c)]  # each contact's rows on its own surface
+        t = every[self._rows, :, self._rows]  # each contact's rows on its own surface
         d = xi - self._xi0
         w = np.exp(-0.5 * ((d / self._width) ** 2).sum(axis=-1))
         lin = np.stack([d[c] @ self._g0_t[c] for c in range(n_c)])

@@ -26,7 +26,11 @@ CONTACTS = [
      np.array([0.002, -0.01, 0.3])),
     (dict(name="fastsim-falling", mu0=0.35, falling_ratio=0.5, saturation=0.02,
           falling_creepage="per-direction"), (0.40, 0.0, 0.015), np.array([0.0, -0.012, 0.0])),
+    (dict(name="fastsim-coulomb", mu0=0.4), (0.45, 0.0, 0.3), np.array([0.001, 0.008, -0.2])),
 ]  # fmt: skip
+# (contacts, whether their traction bounds are evaluated at once: every law read on the combined
+# creepage, Huang's or Coulomb's)
+PAIRS = [((0, 1), False), ((0, 2), True), ((2, 0, 1), False)]
 
 
 def _surface(opts, radii, gamma0, nodes=21):
@@ -45,8 +49,13 @@ def _surface(opts, radii, gamma0, nodes=21):
 
 
 @pytest.fixture(scope="module")
-def surfaces():
+def all_surfaces():
     return [_surface(*c) for c in CONTACTS]
+
+
+@pytest.fixture
+def surfaces(all_surfaces):
+    return all_surfaces[:2]
 
 
 def _states(rng, gamma0, k):
@@ -57,13 +66,17 @@ def _states(rng, gamma0, k):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_stack_gives_each_surfaces_own_mu_to_the_bit(surfaces, seed):
+@pytest.mark.parametrize("pick, at_once", PAIRS)
+def test_stack_gives_each_surfaces_own_mu_to_the_bit(all_surfaces, pick, at_once, seed):
+    surfaces = [all_surfaces[i] for i in pick]
     rng = np.random.default_rng(seed)
-    rows = [_states(rng, c[2], 12) for c in CONTACTS]
+    rows = [_states(rng, CONTACTS[i][2], 12) for i in pick]
     gamma = np.stack([g for g, _ in rows])
     load = np.stack([n for _, n in rows])
     before = [sf.outside_states for sf in surfaces]
-    got = SurfaceStack(surfaces).mu(gamma, load)
+    stack = SurfaceStack(surfaces)
+    assert stack._bound_at_once == at_once
+    got = stack.mu(gamma, load)
     counted = [sf.outside_states - b for sf, b in zip(surfaces, before, strict=True)]
     for c, sf in enumerate(surfaces):
         start = sf.outside_states
