@@ -142,7 +142,9 @@ class SurfaceStack:
         t = every[self._rows, :, self._rows]  # each contact's rows on its own surface
         d = xi - self._xi0
         w = np.exp(-0.5 * ((d / self._width) ** 2).sum(axis=-1))
-        lin = np.stack([d[c] @ self._g0_t[c] for c in range(n_c)])
+        lin = np.empty_like(d)
+        for c in range(n_c):
+            np.matmul(d[c], self._g0_t[c], out=lin[c])
         t = t + w[..., None] * (self._d0 + lin)
         mu = t * bound[..., None]
         mu[..., 2] *= s
