@@ -18,7 +18,8 @@ The cache directory is ``$LOOPSQUEAL_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/
 ``~/.cache/loopsqueal``), sub-directory ``timedomain``. Writers are safe against each other: an entry
 is written to a temporary file in that directory and renamed over its name (atomic on POSIX), so a
 reader sees a whole entry or none; an entry that cannot be read (truncated by a full disk, another
-version of Python) is recomputed and rewritten. Pickle runs code when it loads: the cache belongs to
+version of Python) is recomputed and rewritten. The :data:`MAX_ENTRIES` most recently used entries
+are kept; writing one removes the others. Pickle runs code when it loads: the cache belongs to
 the user, and the module reads only files it or the same user wrote there.
 
 Why not a library (joblib.Memory, diskcache): the key must include the content of the case's data
@@ -41,12 +42,15 @@ from loopsqueal._files import atomic_path
 from loopsqueal.timedomain.friction_surface import DEFAULT_NODES
 from loopsqueal.timedomain.setup import setup_from_case
 
-__all__ = ["CACHE_ENV", "cache_dir", "setup_key", "cached_setup_from_case"]
+__all__ = ["CACHE_ENV", "MAX_ENTRIES", "cache_dir", "setup_key", "cached_setup_from_case"]
 
 #: Environment variable naming the cache directory (overrides ``$XDG_CACHE_HOME/loopsqueal``).
 CACHE_ENV = "LOOPSQUEAL_CACHE_DIR"
 #: Bumped when the stored format changes.
 _FORMAT = 1
+#: Entries kept: writing one removes the least recently used beyond this many (a Sirio two-contact
+#: set-up is ~12 MB, and every other version of the code or case leaves one that no key reaches again).
+MAX_ENTRIES = 32
 _SOURCE_DIGEST: str | None = None
 
 
@@ -148,7 +152,10 @@ def cached_setup_from_case(
     if path.is_file():
         try:
             with open(path, "rb") as fh:
-                return pickle.load(fh), True
+                setup = pickle.load(fh)
+            with contextlib.suppress(OSError):
+                os.utime(path)  # recently used: kept by the pruning below
+            return setup, True
         except Exception:  # noqa: BLE001 -- a damaged entry is recomputed and rewritten
             pass
     setup = setup_from_case(case, raw=raw, **options)
@@ -157,4 +164,19 @@ def cached_setup_from_case(
         with atomic_path(path) as tmp:
             with open(tmp, "wb") as fh:
                 pickle.dump(setup, fh, protocol=pickle.HIGHEST_PROTOCOL)
+        _prune(path.parent)
     return setup, False
+
+
+def _prune(directory: Path) -> None:
+    """Remove the least recently used entries beyond :data:`MAX_ENTRIES` (by modification time, which a
+    hit refreshes); an entry another process removes first is skipped."""
+    keep = MAX_ENTRIES
+    entries = []
+    for p in directory.glob("*.pkl"):
+        with contextlib.suppress(OSError):
+            entries.append((p.stat().st_mtime, p))
+    entries.sort(reverse=True)
+    for _, p in entries[keep:]:
+        with contextlib.suppress(OSError):
+            p.unlink()

@@ -105,3 +105,19 @@ def test_cache_directory_follows_the_environment(monkeypatch, tmp_path):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     assert cache_dir() == tmp_path / "xdg" / "loopsqueal" / "timedomain"
     assert setup_cache.CACHE_ENV == "LOOPSQUEAL_CACHE_DIR"
+
+
+def test_writing_an_entry_keeps_the_most_recently_used_ones(cache, monkeypatch):
+    # Reference: the modification times set here. Three stale entries and the limit at two: the write
+    # of a fourth keeps it and the most recently used (hit) old one, and removes the others.
+    import os
+
+    cache.mkdir(parents=True)
+    for k, name in enumerate(("old", "older", "used")):
+        (cache / f"{name}.pkl").write_bytes(b"x")
+        os.utime(cache / f"{name}.pkl", (1000.0 + k, 1000.0 + k))
+    os.utime(cache / "used.pkl", (5000.0, 5000.0))
+    monkeypatch.setattr(setup_cache, "MAX_ENTRIES", 2)
+    cached_setup_from_case(load_case(CASE), _raw())
+    names = sorted(p.stem for p in cache.glob("*.pkl"))
+    assert len(names) == 2 and "used" in names and "old" not in names and "older" not in names
