@@ -49,8 +49,6 @@ _EXACT_SHARE = 0.01
 _MARGIN = 0.02
 #: Lowest frequency tabulated [Hz]; below it (a few points of a background grid) the model is exact.
 _MIN_TABLE_HZ = 1.0
-#: Contact geometries whose transformation rows a table keeps (the most recent ones).
-_ROWS_KEPT = 64
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,7 +199,6 @@ class TabulatedTrack:
     band_hz: tuple
     tolerance: float = 1e-9
     _tables: dict = field(init=False, repr=False, compare=False, hash=False, default_factory=dict)
-    _rows: dict = field(init=False, repr=False, compare=False, hash=False, default_factory=dict)
 
     def __post_init__(self):
         if not isinstance(self.track, Track):
@@ -262,18 +259,6 @@ class TabulatedTrack:
                 out[j, ~inside] = self.track._mobilities(f[~inside], np.array([x]))[1][0]
         return out
 
-    def _contact_rows(self, offset, angle) -> np.ndarray:
-        key = (float(offset[1]), float(offset[2]), float(angle))
-        if key not in self._rows:
-            from loopsqueal.frames import contact_transformation
-
-            # every case of a study draws its own contact geometry: keep the last few (a case evaluates
-            # its rows some 20 times), not one entry per case (1e5 cases would hold ~100 MB per worker)
-            if len(self._rows) >= _ROWS_KEPT:
-                self._rows.pop(next(iter(self._rows)))
-            self._rows[key] = contact_transformation((0.0, key[0], key[1]), key[2])
-        return self._rows[key]
-
     def contact_mobility(self, freq_hz, offsets_m, angles_rad) -> np.ndarray:
         """Return the contact-DOF rail mobility as :meth:`Track.contact_mobility`, ``Y_0`` from tables.
 
@@ -315,10 +300,9 @@ class TabulatedTrack:
         ContactMap
             ``cmap.apply(table.rail_frame(f, cmap.distances_m))`` is :meth:`contact_mobility`.
         """
-        offsets = np.asarray(offsets_m, dtype=float).reshape(-1, 3)
-        angles = np.asarray(angles_rad, dtype=float).reshape(offsets.shape[0])
-        rows = [self._contact_rows(o, a) for o, a in zip(offsets, angles, strict=True)]
-        return ContactMap(offsets[:, 0], rows, rail_labels)
+        # the geometry is the exact track's: only Y_0 comes from the tables (the loop's block keeps
+        # the map, so the contact rows are made once per case, not once per evaluation)
+        return self.track.contact_map(offsets_m, angles_rad, rail_labels)
 
     def transfer_mobility(self, freq_hz, distance_m: float) -> np.ndarray:
         """Return the exact :meth:`Track.transfer_mobility` (what the rational fits read).
