@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import cProfile
 import io
+import json
 import os
 import pstats
 import re
@@ -83,7 +84,7 @@ def bench(name: str, n: int, wheel_dir, tmp: Path, unit: float) -> None:
     print("  ".join(row), flush=True)
 
 
-def bench_cli(name: str, tmp: Path, unit: float | None = None) -> float:
+def bench_cli(name: str, tmp: Path) -> float:
     """Wall time [s] of ``loopsqueal run NAME`` (450 cases, 2 workers, start-up included); prints it,
     and the study time (the cases' run, as issue 15 measures it) in reference units.
 
@@ -104,8 +105,6 @@ def bench_cli(name: str, tmp: Path, unit: float | None = None) -> float:
     wall = time.perf_counter() - t0
     after = reference_unit(1)
     mean = 0.5 * (before + after)
-    import json
-
     # the study time of issue 15's ratio: the run of the cases (summary.json's elapsed_s), without the
     # command's start-up, the plot and the report
     study = float(json.loads((out / "summary.json").read_text(encoding="utf-8"))["elapsed_s"])
