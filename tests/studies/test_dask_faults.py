@@ -28,6 +28,7 @@ from loopsqueal.cli import main  # noqa: E402
 from loopsqueal.studies import dask_executor, open_results, run_study  # noqa: E402
 
 CASE = "sprinter-check-rail"
+N_CASES = 120  # the killed run's cases (chunks of 10)
 
 
 def _port() -> int:
@@ -67,7 +68,9 @@ def test_all_workers_dead_fails_within_the_stated_time_then_resumes(tmp_path):
     try:
         procs += [_worker(address), _worker(address)]
         wait_for(lambda: _safe_count(address) == 2, 60, "two workers to join")
-        argv = ["run", CASE, "--cases", "40", "--criteria", "max-eig", "--out", str(out)]
+        # long enough that the workers die mid-run: 12 chunks of 10 cases (with 4 chunks, ~0.5 s each
+        # since issue 15, the chunks in flight could finish while the run wrote its first part)
+        argv = ["run", CASE, "--cases", str(N_CASES), "--criteria", "max-eig", "--out", str(out)]
         argv += ["--scheduler", address, "--worker-timeout-s", "3"]
         run = subprocess.Popen(
             cli_argv(*argv), stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env()
@@ -84,7 +87,7 @@ def test_all_workers_dead_fails_within_the_stated_time_then_resumes(tmp_path):
         assert "no Dask worker for 3 s" in line and "kept in" in line and line.endswith("--resume")
         assert 3.0 <= took < 3.0 + 6.0  # the stated time, plus the poll and the scheduler's notice
         kept = len(parts_of(out))
-        assert 1 <= kept < 4 and not (out / "results.nc").exists()
+        assert 1 <= kept < N_CASES // 10 and not (out / "results.nc").exists()  # not every chunk
         # later: a worker is back and --resume finishes the run
         procs.append(_worker(address))
         wait_for(lambda: _safe_count(address) == 1, 60, "the new worker to join")
@@ -93,7 +96,7 @@ def test_all_workers_dead_fails_within_the_stated_time_then_resumes(tmp_path):
         kill_all(alive([psutil.Process(p.pid) for p in procs if p.poll() is None]))
         for p in procs:
             p.wait(timeout=30)
-    assert open_results(out).n_cases == 40
+    assert open_results(out).n_cases == N_CASES
 
 
 def _safe_count(address: str) -> int:
