@@ -138,19 +138,20 @@ class LinearContactLaw:
         return (u, self.jacobian) if with_jacobian else u
 
     def normal_load(self, y: np.ndarray) -> np.ndarray:
-        """Total normal load ``N0 + k_H delta`` [N] for ``y`` (n_c, 4) (no loss of contact: linear law).
+        """Total normal load ``N0 + k_H delta`` [N] for ``y`` (..., n_c, 4) (no loss of contact: linear law).
 
         Parameters
         ----------
-        y : numpy.ndarray, shape (n_c, 4)
-            Contact outputs ``[v^s_1, v^s_2, v^s_6, delta]`` per contact [m/s, m/s, rad/s, m].
+        y : numpy.ndarray, shape (..., n_c, 4)
+            Contact outputs ``[v^s_1, v^s_2, v^s_6, delta]`` per contact [m/s, m/s, rad/s, m] (of one
+            state, or of a history of them).
 
         Returns
         -------
-        numpy.ndarray, shape (n_c,)
+        numpy.ndarray, shape (..., n_c)
             The normal loads [N].
         """
-        return self.normal_load_n + self.stiffness_n_per_m * y[:, 3]
+        return self.normal_load_n + self.stiffness_n_per_m * y[..., 3]
 
 
 class NonlinearContactLaw:
@@ -287,19 +288,20 @@ class NonlinearContactLaw:
         return out
 
     def normal_load(self, y: np.ndarray) -> np.ndarray:
-        """Total normal load N [N] (0 after loss of contact), shape (n_c,).
+        """Total normal load N [N] (0 after loss of contact), shape (..., n_c).
 
         Parameters
         ----------
-        y : numpy.ndarray, shape (n_c, 4)
-            Contact outputs ``[v^s_1, v^s_2, v^s_6, delta]`` per contact [m/s, m/s, rad/s, m].
+        y : numpy.ndarray, shape (..., n_c, 4)
+            Contact outputs ``[v^s_1, v^s_2, v^s_6, delta]`` per contact [m/s, m/s, rad/s, m] (of one
+            state, or of a history of them).
 
         Returns
         -------
-        numpy.ndarray, shape (n_c,)
+        numpy.ndarray, shape (..., n_c)
             The normal loads [N].
         """
-        ratio = np.maximum(1.0 + y[:, 3] / self.delta0, 0.0)
+        ratio = np.maximum(1.0 + y[..., 3] / self.delta0, 0.0)
         return self.n0 * ratio**1.5
 
     def forces(self, y: np.ndarray, *, with_jacobian: bool = False):

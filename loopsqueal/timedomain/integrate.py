@@ -166,6 +166,7 @@ def integrate_loop(
     newton_tol: float = 1e-7,
     max_newton: int = 8,
     progress=None,
+    compiled: bool | None = None,
 ) -> RawHistory:
     """Integrate ``n_steps`` steps from state ``x0`` with the contact ``law`` (see module docstring).
 
@@ -176,7 +177,9 @@ def integrate_loop(
     linearly implicit prediction misses it is corrected by up to ``max_newton`` Newton iterations.
     The steps that needed them, and those that did not converge, are counted in
     :attr:`RawHistory.newton`. ``progress`` shows a tqdm bar of simulated time (None: when standard
-    error is a terminal).
+    error is a terminal). ``compiled`` runs the nonlinear loop compiled (:mod:`.compiled_step`, the
+    same algorithm in machine code): None where that module covers the law, False never (the numpy
+    loop, its reference), True or an error.
 
     Raises
     ------
@@ -195,7 +198,7 @@ def integrate_loop(
         Number of steps.
     record_every : int
         Record every so many steps.
-    jacobian_every, newton_tol, max_newton, progress
+    jacobian_every, newton_tol, max_newton, progress, compiled
         See above.
 
     Returns
@@ -212,6 +215,16 @@ def integrate_loop(
     if not isinstance(max_newton, int | np.integer) or max_newton < 0:
         raise InputError(f"max_newton = {max_newton!r}: expected an integer >= 0")
     require_positive("newton_tol", newton_tol)
+    kernel = None
+    if compiled is None or compiled:
+        from loopsqueal.timedomain.compiled_step import kernel_law
+
+        kernel = kernel_law(law)
+        if compiled and kernel is None:
+            raise InputError(
+                f"compiled = True: the compiled step does not cover this law ({type(law).__name__}); "
+                "expected FASTSIM surfaces at every contact with a combined-creepage Huang or Coulomb law"
+            )
     n_c = law.n_contacts
     m = 4 * n_c
     x = np.array(x0, dtype=float)
@@ -255,7 +268,13 @@ def integrate_loop(
     k_rec = 1
     bar = _progress_bar(n_steps, disc.dt_s, progress)
     every = max(n_steps // 200, 1)
-    for step in range(1, n_steps + 1):
+    if kernel is not None:
+        args = (c_phi, c_g0, g1, tol, x, y, r, jr, u)
+        records = (t_rec, y_rec, u_rec, x_rec)
+        newton_steps, unconverged, k_rec = _run_compiled(
+            kernel, law, disc, args, n_steps, every, bar, records, record_every, jacobian_every, max_newton
+        )
+    for step in range(1, n_steps + 1) if kernel is None else ():
         if step % every == 0:
             bar.update(every)
         if linear:
@@ -297,8 +316,39 @@ def integrate_loop(
             record(k_rec)
             k_rec += 1
     bar.close()
+    return _history(law, t_rec, y_rec, u_rec, x_rec, k_rec, n_steps, newton_steps, unconverged)
+
+
+def _run_compiled(
+    kernel, law, disc, args, n_steps, every, bar, records, record_every, jacobian_every, max_newton
+):
+    """The nonlinear loop in :func:`.compiled_step.run_steps`, ``every`` steps a call (the progress
+    bar's updates); returns the Newton and unconverged counts and the number of records."""
+    from loopsqueal.timedomain.compiled_step import run_steps
+
+    c_phi, c_g0, g1, tol, x, y, r, jr, u = args
+    contiguous = np.ascontiguousarray
+    mats = tuple(contiguous(a) for a in (disc.phi, disc.gamma0, disc.gamma1, c_phi, c_g0, g1, disc.j0, tol))
+    state = tuple(contiguous(a) for a in (x, y, r, jr, u))  # copies: updated in place by the kernel
+    counts = np.zeros(4 + law.n_contacts, dtype=np.int64)
+    counts[0] = 1  # row 0 holds the initial state
+    for first in range(1, n_steps + 1, every):
+        last = min(first + every - 1, n_steps)
+        step = run_steps(kernel, mats, disc.dt_s, state, first, last, record_every, jacobian_every,
+                         max_newton, records, counts)  # fmt: skip
+        if counts[3]:
+            raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
+        bar.update(last - first + 1)
+    stack = law._surface_stack()
+    for sf, n_out in zip(stack.surfaces, counts[4:], strict=True):
+        sf.outside_states += int(n_out)
+    return int(counts[1]), int(counts[2]), int(counts[0])
+
+
+def _history(law, t_rec, y_rec, u_rec, x_rec, k_rec, n_steps, newton_steps, unconverged) -> RawHistory:
+    n_c = law.n_contacts
     y_out = y_rec[:k_rec].reshape(k_rec, n_c, 4)
     u_out = u_rec[:k_rec].reshape(k_rec, n_c, 4)
-    load = np.array([law.normal_load(yk) for yk in y_out])
+    load = law.normal_load(y_out)
     newton = {"steps": int(n_steps), "newton_steps": int(newton_steps), "unconverged_steps": int(unconverged)}
     return RawHistory(t_rec[:k_rec], y_out, u_out, load, x_rec[:k_rec], newton)
