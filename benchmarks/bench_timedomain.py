@@ -9,7 +9,9 @@ cache, then a hit).
 ``--bundled`` adds the thesis' Sirio two-contact and Sprinter check-rail cases (FE wheels, centre of
 their distributions) -- the issue's aim is 0.5 s of a two-contact squeal in under 60 s on one core.
 ``--exact-fastsim`` calls FASTSIM at every step instead of its precomputed surface (the comparison);
-``--points-per-period`` sets the step (default 20, as ``simulate``).
+``--points-per-period`` sets the step (default 20, as ``simulate``); ``--numpy-loop`` integrates
+with the numpy loop instead of the compiled step (:mod:`loopsqueal.timedomain.compiled_step`), the
+comparison. The integration is timed apart from the analysis that follows it (fits, spectra, sound).
 """
 
 from __future__ import annotations
@@ -27,7 +29,30 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 DATA = Path(__file__).resolve().parents[1] / "tests" / "timedomain" / "data"
 
 
-def _bench(label, case, raw, duration, nodes, ppp):
+def _timed_integration(compiled):
+    """Patch simulate's ``integrate_loop`` to time itself (and run the numpy loop when asked); returns
+    the list its wall times are appended to."""
+    import functools
+    import sys
+
+    import loopsqueal.timedomain.simulate  # noqa: F401  (the module, not the function of that name)
+    from loopsqueal.timedomain.integrate import integrate_loop
+
+    module = sys.modules["loopsqueal.timedomain.simulate"]
+    times = []
+
+    @functools.wraps(integrate_loop)
+    def timed(*args, **kwargs):
+        t0 = time.perf_counter()
+        out = integrate_loop(*args, compiled=compiled, **kwargs)
+        times.append(time.perf_counter() - t0)
+        return out
+
+    module.integrate_loop = timed
+    return times
+
+
+def _bench(label, case, raw, duration, nodes, ppp, times):
     from loopsqueal.timedomain import cached_setup_from_case, simulate
 
     t0 = time.perf_counter()
@@ -41,12 +66,14 @@ def _bench(label, case, raw, duration, nodes, ppp):
     t2 = time.perf_counter()
     d = res.to_dict()
     run = t2 - t1
-    per_step = run / (duration / d["dt_s"]) * 1e3
+    integration = times[-1]
+    per_step = integration / d["newton"]["steps"] * 1e3
     print(
         f"{label:34s} contacts {len(case.contacts)}  modes {setup.plant.n_modes:4d}  "
         f"states {setup.plant.n_states:4d}  dt {d['dt_s'] * 1e6:6.2f} us  setup {t_fresh:6.1f} s fresh, "
         f"{t_cached:6.3f} s cached ({'hit' if hit else 'MISS'})  "
-        f"run {run:7.1f} s  -> {duration / run:.4f} simulated s per s  ({per_step:.3f} ms/step)  "
+        f"run {run:7.1f} s (integration {integration:6.1f} s, {per_step:.3f} ms/step; analysis "
+        f"{run - integration:4.1f} s)  -> {duration / run:.4f} simulated s per s  "
         f"limit cycle {d['limit_cycle']}  newton {d['newton']['newton_steps']}/{d['newton']['steps']} "
         f"(unconverged {d['newton']['unconverged_steps']})",
         flush=True,
@@ -88,6 +115,9 @@ def main() -> None:
     )
     parser.add_argument("--points-per-period", type=int, default=20)
     parser.add_argument("--sirio-0.5", dest="sirio", action="store_true", help="time the issue-15 aim only")
+    parser.add_argument(
+        "--numpy-loop", action="store_true", help="integrate with the numpy loop, not the compiled step"
+    )
     args = parser.parse_args()
     if args.sirio:
         _sirio_cli(0.5)
@@ -101,9 +131,17 @@ def main() -> None:
     ppp = args.points_per_period
     from loopsqueal.loop import load_case
 
+    times = _timed_integration(False if args.numpy_loop else None)
+
     for name in ("stick-slip-rigid", "one-contact-track", "two-contact-track"):
         _bench(
-            name + " (two-mode wheel)", load_case(DATA / f"{name}.toml"), None, args.duration_s, nodes, ppp
+            name + " (two-mode wheel)",
+            load_case(DATA / f"{name}.toml"),
+            None,
+            args.duration_s,
+            nodes,
+            ppp,
+            times,
         )
     if args.bundled:
         from loopsqueal.studies.uncertain import load_uncertain_case, parse_deterministic
@@ -111,7 +149,8 @@ def main() -> None:
         for name in ("sirio-two-contact-inner", "sprinter-check-rail"):
             u = load_uncertain_case(name)
             data = u.case_dict(u.centre())
-            _bench(name + " (centre)", parse_deterministic(u.path, data), data, args.duration_s, nodes, ppp)
+            case = parse_deterministic(u.path, data)
+            _bench(name + " (centre)", case, data, args.duration_s, nodes, ppp, times)
 
 
 if __name__ == "__main__":
