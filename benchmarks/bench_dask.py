@@ -16,7 +16,7 @@ measured time per case) and the client / scheduler ``o`` (the measured overhead 
 100 workers finish ``min(100 / (c t), 1 / o)`` chunks per second, and the scheduler stays under 1 % of
 the time when ``100 o / (c t) <= 0.01``, i.e. ``c >= 10^4 o / t``.
 
-Run: ``python benchmarks/bench_dask.py [--cases N] [--memory-cases N] [--skip-memory]``.
+Run: ``python benchmarks/bench_dask.py [--cases N] [--memory-cases N] [--skip-memory | --memory-only]``.
 """
 
 from __future__ import annotations
@@ -98,13 +98,22 @@ def memory(n: int, tmp: Path) -> None:
         print("  no memory sample taken")
         return
     mb = 1.0 / 2**20
-    picks = [samples[int(q * (len(samples) - 1))] for q in (0.1, 0.5, 1.0)]
-    for (t, w, s, c), q in zip(picks, ("10 %", "50 %", "end"), strict=True):
+    quantiles = (0.1, 0.25, 0.5, 0.75, 1.0)
+    picks = [samples[int(q * (len(samples) - 1))] for q in quantiles]
+    for (t, w, s, c), q in zip(picks, ("10 %", "25 %", "50 %", "75 %", "end"), strict=True):
         print(
             f"  at {q:>4s} of the run ({t:6.1f} s): workers {', '.join(f'{x * mb:.0f}' for x in w)} MB, "
             f"scheduler {s * mb:.0f} MB, client {c * mb:.0f} MB",
             flush=True,
         )
+    # growth over the second half, per 1000 cases (the first half holds the warm-up of every cache)
+    (t_a, w_a, s_a, _), (t_b, w_b, s_b, _) = picks[2], picks[4]
+    per_k = 1000.0 / (n * (t_b - t_a) / wall) if t_b > t_a else float("nan")
+    growth = ", ".join(f"{(b - a) * mb * per_k:+.2f}" for a, b in zip(w_a, w_b, strict=True))
+    print(
+        f"  second half: workers {growth} MB, scheduler {(s_b - s_a) * mb * per_k:+.2f} MB per 1000 cases",
+        flush=True,
+    )
 
 
 def overhead(n_tasks: int = 400) -> float:
@@ -134,7 +143,12 @@ def main() -> None:
     parser.add_argument("--cases", type=int, default=120)
     parser.add_argument("--memory-cases", type=int, default=10_000)
     parser.add_argument("--skip-memory", action="store_true")
+    parser.add_argument("--memory-only", action="store_true", help="only the long run (e.g. 10^5 cases)")
     args = parser.parse_args()
+    if args.memory_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            memory(args.memory_cases, Path(tmp))
+        return
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     thr = throughput(args.case, args.cases)
     o = overhead()
