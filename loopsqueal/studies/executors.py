@@ -248,6 +248,7 @@ def dask_executor(
         Give up joining ``scheduler`` after this long [s]: an :class:`InputError` naming the address.
     """
     try:
+        import dask
         from distributed import Client, LocalCluster
     except ImportError:  # pragma: no cover - depends on the installation
         raise InputError(
@@ -259,18 +260,22 @@ def dask_executor(
     if n_local is not None:
         if isinstance(n_local, bool) or not isinstance(n_local, int) or n_local < 1:
             raise InputError(f"--dask-local = {n_local!r}: expected a positive number of workers")
-        cluster = LocalCluster(
-            n_workers=n_local,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            scheduler_port=0,
-            protocol="tcp",
-            dashboard_address=None,
-            silence_logs=40,
-            env={v: "1" for v in _THREAD_VARS},
-            preload=["loopsqueal.studies._dask_worker"],  # workers ignore SIGINT
-        )
+        # no statistical profiler in the workers: with no dashboard nobody reads its profiles, and it
+        # keeps the last 1000 one-second cycles (~60 KB each here), so a worker grew by ~55 MB over its
+        # first 17 minutes whatever it computed (issue 15: the "memory per worker" of a long study)
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = LocalCluster(
+                n_workers=n_local,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                scheduler_port=0,
+                protocol="tcp",
+                dashboard_address=None,
+                silence_logs=40,
+                env={v: "1" for v in _THREAD_VARS},
+                preload=["loopsqueal.studies._dask_worker"],  # workers ignore SIGINT
+            )
         client = Client(cluster, set_as_default=False)
     else:
         check_scheduler_address(scheduler)
