@@ -106,8 +106,9 @@ def memory(n: int, tmp: Path) -> None:
             f"scheduler {s * mb:.0f} MB, client {c * mb:.0f} MB",
             flush=True,
         )
-    # growth over the second half, per 1000 cases (the first half holds the warm-up of every cache)
-    (t_a, w_a, s_a, _), (t_b, w_b, s_b, _) = picks[2], picks[4]
+    # growth from 50 % to 75 % of the run, per 1000 cases: the first half holds the warm-up of every
+    # cache, and the last sample follows the end of the run (the store consolidated, the summary read)
+    (t_a, w_a, s_a, _), (t_b, w_b, s_b, _) = picks[2], picks[3]
     per_k = 1000.0 / (n * (t_b - t_a) / wall) if t_b > t_a else float("nan")
     growth = ", ".join(f"{(b - a) * mb * per_k:+.2f}" for a, b in zip(w_a, w_b, strict=True))
     print(
