@@ -28,6 +28,10 @@ the end of the step (``Gamma0 - alpha Gamma``, ``Gamma1 + alpha Gamma``) adds nu
 stiff branch; it acts on the remainder only but is not energy-consistent, so the default is 0.
 
 The step is tied to the highest frequency kept, ``dt = 1 / (points_per_period * f_max)``.
+
+The nonlinear loop runs compiled where :mod:`.compiled_step` covers the law (FASTSIM surfaces at every
+contact, the CLI's cases): the same algorithm, step for step, in machine code. The numpy loop below is
+its reference and runs every other law.
 """
 
 from __future__ import annotations
@@ -274,47 +278,48 @@ def integrate_loop(
         newton_steps, unconverged, k_rec = _run_compiled(
             kernel, law, disc, args, n_steps, every, bar, records, record_every, jacobian_every, max_newton
         )
-    for step in range(1, n_steps + 1) if kernel is None else ():
-        if step % every == 0:
-            bar.update(every)
-        if linear:
-            x = disc.phi @ x
-            y = disc.c_cl @ x
-            u = disc.j0 @ y
-        else:
-            # implicit end-of-step equation z = rhs + g1 r(z): one linearly implicit (Rosenbrock) solve
-            # with the Jacobian at the start, then the exact forces at z -- which the next step needs
-            # anyway -- and Newton corrections only if the linearisation missed (stick-slip
-            # transitions, contact opening or closing)
-            rhs = c_phi @ x + c_g0 @ r
-            z = np.linalg.solve(eye - g1 @ jr, rhs + g1 @ (r - jr @ y))
-            refresh = step % jacobian_every == 0
-            r_z, jr_z, u_z = remainder(z, None if refresh else jr)
-            res = z - rhs - g1 @ r_z
-            if (np.abs(res) > tol).any():
-                newton_steps += 1
-                for _ in range(max_newton):
-                    dz = np.linalg.solve(eye - g1 @ jr_z, res)
-                    size = (np.abs(res) / tol).max()
-                    for _half in range(6):  # backtracking: across a kink a full step can overshoot
-                        trial = z - dz
-                        r_t, jr_t, u_t = remainder(trial)
-                        res_t = trial - rhs - g1 @ r_t
-                        if (np.abs(res_t) / tol).max() < size:
+    else:
+        for step in range(1, n_steps + 1):
+            if step % every == 0:
+                bar.update(every)
+            if linear:
+                x = disc.phi @ x
+                y = disc.c_cl @ x
+                u = disc.j0 @ y
+            else:
+                # implicit end-of-step equation z = rhs + g1 r(z): one linearly implicit (Rosenbrock) solve
+                # with the Jacobian at the start, then the exact forces at z -- which the next step needs
+                # anyway -- and Newton corrections only if the linearisation missed (stick-slip
+                # transitions, contact opening or closing)
+                rhs = c_phi @ x + c_g0 @ r
+                z = np.linalg.solve(eye - g1 @ jr, rhs + g1 @ (r - jr @ y))
+                refresh = step % jacobian_every == 0
+                r_z, jr_z, u_z = remainder(z, None if refresh else jr)
+                res = z - rhs - g1 @ r_z
+                if (np.abs(res) > tol).any():
+                    newton_steps += 1
+                    for _ in range(max_newton):
+                        dz = np.linalg.solve(eye - g1 @ jr_z, res)
+                        size = (np.abs(res) / tol).max()
+                        for _half in range(6):  # backtracking: across a kink a full step can overshoot
+                            trial = z - dz
+                            r_t, jr_t, u_t = remainder(trial)
+                            res_t = trial - rhs - g1 @ r_t
+                            if (np.abs(res_t) / tol).max() < size:
+                                break
+                            dz = 0.5 * dz
+                        z, r_z, jr_z, u_z, res = trial, r_t, jr_t, u_t, res_t
+                        if not (np.abs(res) > tol).any():
                             break
-                        dz = 0.5 * dz
-                    z, r_z, jr_z, u_z, res = trial, r_t, jr_t, u_t, res_t
-                    if not (np.abs(res) > tol).any():
-                        break
-                else:
-                    unconverged += 1
-            x = disc.phi @ x + disc.gamma0 @ r + disc.gamma1 @ r_z
-            y, r, jr, u = z, r_z, jr_z, u_z
-        if step % record_every == 0:
-            if not np.isfinite(x).all():
-                raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
-            record(k_rec)
-            k_rec += 1
+                    else:
+                        unconverged += 1
+                x = disc.phi @ x + disc.gamma0 @ r + disc.gamma1 @ r_z
+                y, r, jr, u = z, r_z, jr_z, u_z
+            if step % record_every == 0:
+                if not np.isfinite(x).all():
+                    raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
+                record(k_rec)
+                k_rec += 1
     bar.close()
     return _history(law, t_rec, y_rec, u_rec, x_rec, k_rec, n_steps, newton_steps, unconverged)
 
