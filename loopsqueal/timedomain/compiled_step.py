@@ -45,29 +45,60 @@ __all__ = ["KernelLaw", "kernel_law", "run_steps"]
 
 class KernelLaw(NamedTuple):
     """The arrays of a :class:`~.contact_law.NonlinearContactLaw` the compiled step reads (``n_c``
-    contacts; units as there)."""
+    contacts; made by :func:`kernel_law`).
 
-    gamma0: np.ndarray  # (n_c, 3) steady creepages [-, -, 1/m]
-    v0: float  # rolling speed [m/s]
-    n0: np.ndarray  # (n_c,) steady loads [N]
-    delta0: np.ndarray  # (n_c,) static approach [m]
-    kh: np.ndarray  # (n_c,) Hertz stiffness at N0 [N/m]
-    f0: np.ndarray  # (n_c, 3) steady creep forces [N, N, N m]
-    floor: np.ndarray  # (3,) creepage step floors
-    rel: float  # relative creepage and load step
-    c1: np.ndarray  # (n_c,) sqrt(a1 b1) of the 1 N patch [m]
-    lim: np.ndarray  # (n_c, 3) table edge in xi
-    q_scale: np.ndarray  # (n_c, 3) node map xi = scale sinh(beta q)
-    q_beta: np.ndarray  # (n_c, 3)
-    xi0: np.ndarray  # (n_c, 3) anchoring: state, value and slope differences, window width
-    d0: np.ndarray  # (n_c, 3)
-    g0: np.ndarray  # (n_c, 3, 3)
-    width: np.ndarray  # (n_c, 3)
-    t0: np.ndarray  # knots of the three axes
+    Parameters
+    ----------
+    gamma0 : numpy.ndarray, shape (n_c, 3)
+        Steady creepages [-, -, 1/m].
+    v0 : float
+        Rolling speed [m/s].
+    n0, delta0, kh : numpy.ndarray, shape (n_c,)
+        Steady loads [N], static approaches [m] and Hertz stiffnesses at N0 [N/m].
+    f0 : numpy.ndarray, shape (n_c, 3)
+        Steady creep forces [N, N, N m].
+    floor : numpy.ndarray, shape (3,)
+        Floors of the Jacobian's creepage steps [-, -, 1/m].
+    rel : float
+        Relative creepage and load step of the Jacobian [-].
+    c1 : numpy.ndarray, shape (n_c,)
+        ``sqrt(a1 b1)`` of the 1 N patch [m].
+    lim, q_scale, q_beta : numpy.ndarray, shape (n_c, 3)
+        The table's edge in ``xi`` and its node map ``xi = scale sinh(beta q)`` [-].
+    xi0, d0, width : numpy.ndarray, shape (n_c, 3)
+        Anchoring: the steady state, the value difference and the window's width [-].
+    g0 : numpy.ndarray, shape (n_c, 3, 3)
+        Anchoring: the slope difference [-].
+    t0, t1, t2 : numpy.ndarray
+        The spline's knots on the three axes [-].
+    coef : numpy.ndarray, shape (n_c, n1, n2, n3, 3)
+        The spline's coefficients, contact by contact [-].
+    mu0, lam, kap, falls : numpy.ndarray, shape (n_c,)
+        Friction law: ``mu0`` [-], falling ratio ``lambda`` [-], saturation ``kappa`` [-], and 1.0
+        where the law falls (Huang), 0.0 where it does not (Coulomb).
+    """
+
+    gamma0: np.ndarray
+    v0: float
+    n0: np.ndarray
+    delta0: np.ndarray
+    kh: np.ndarray
+    f0: np.ndarray
+    floor: np.ndarray
+    rel: float
+    c1: np.ndarray
+    lim: np.ndarray
+    q_scale: np.ndarray
+    q_beta: np.ndarray
+    xi0: np.ndarray
+    d0: np.ndarray
+    g0: np.ndarray
+    width: np.ndarray
+    t0: np.ndarray
     t1: np.ndarray
     t2: np.ndarray
-    coef: np.ndarray  # (n_c, n1, n2, n3, 3) spline coefficients
-    mu0: np.ndarray  # (n_c,) friction law: mu0, lambda, kappa, falls
+    coef: np.ndarray
+    mu0: np.ndarray
     lam: np.ndarray
     kap: np.ndarray
     falls: np.ndarray
