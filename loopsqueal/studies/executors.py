@@ -261,7 +261,7 @@ def dask_executor(
         if isinstance(n_local, bool) or not isinstance(n_local, int) or n_local < 1:
             raise InputError(f"--dask-local = {n_local!r}: expected a positive number of workers")
         # no statistical profiler in the workers: with no dashboard nobody reads its profiles, and it
-        # keeps the last 1000 one-second cycles (~60 KB each here), so a worker grew by ~55 MB over its
+        # keeps the last 1000 one-second cycles (~90 KB each here), so a worker grew by ~90 MB over its
         # first 17 minutes whatever it computed (issue 15: the "memory per worker" of a long study)
         with dask.config.set({"distributed.worker.profile.enabled": False}):
             cluster = LocalCluster(

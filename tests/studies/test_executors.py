@@ -1,7 +1,7 @@
 """The Dask LocalCluster of :func:`loopsqueal.studies.dask_executor` (issue 15, memory per worker).
 
 A Dask worker's statistical profiler keeps its last 1000 one-second cycles; on a study's chunks each
-cycle held ~60 KB, so every worker grew by ~55 MB over its first 17 minutes and then stayed there
+cycle held ~90 KB, so every worker grew by ~90 MB over its first 17 minutes and then stayed there
 (``benchmarks/bench_dask.py``, 10^5 cases). The LocalCluster runs its workers without it (no dashboard
 shows the profiles). Reference: the worker's own configuration and periodic callbacks, and its profile
 history after a task longer than a cycle (one entry per second with the profiler on).
