@@ -273,11 +273,10 @@ def integrate_loop(
     bar = _progress_bar(n_steps, disc.dt_s, progress)
     every = max(n_steps // 200, 1)
     if kernel is not None:
-        args = (c_phi, c_g0, g1, tol, x, y, r, jr, u)
-        records = (t_rec, y_rec, u_rec, x_rec)
         newton_steps, unconverged, k_rec = _run_compiled(
-            kernel, law, disc, args, n_steps, every, bar, records, record_every, jacobian_every, max_newton
-        )
+            kernel, law, disc, (c_phi, c_g0, g1, tol), (x, y, r, jr, u), (t_rec, y_rec, u_rec, x_rec),
+            n_steps, every, bar, record_every, jacobian_every, max_newton,
+        )  # fmt: skip
     else:
         for step in range(1, n_steps + 1):
             if step % every == 0:
@@ -325,16 +324,17 @@ def integrate_loop(
 
 
 def _run_compiled(
-    kernel, law, disc, args, n_steps, every, bar, records, record_every, jacobian_every, max_newton
+    kernel, law, disc, products, start, records, n_steps, every, bar, record_every, jacobian_every, max_newton
 ):
     """The nonlinear loop in :func:`.compiled_step.run_steps`, ``every`` steps a call (the progress
-    bar's updates); returns the Newton and unconverged counts and the number of records."""
+    bar's updates), from the products ``(c_phi, c_g0, g1, tol)`` and the start ``(x, y, r, jr, u)``;
+    returns the Newton and unconverged counts and the number of records."""
     from loopsqueal.timedomain.compiled_step import run_steps
 
-    c_phi, c_g0, g1, tol, x, y, r, jr, u = args
     contiguous = np.ascontiguousarray
+    c_phi, c_g0, g1, tol = products
     mats = tuple(contiguous(a) for a in (disc.phi, disc.gamma0, disc.gamma1, c_phi, c_g0, g1, disc.j0, tol))
-    state = tuple(contiguous(a) for a in (x, y, r, jr, u))  # copies: updated in place by the kernel
+    state = tuple(contiguous(a) for a in start)  # the kernel updates them in place
     counts = np.zeros(4 + law.n_contacts, dtype=np.int64)
     counts[0] = 1  # row 0 holds the initial state
     for first in range(1, n_steps + 1, every):
