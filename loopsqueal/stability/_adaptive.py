@@ -184,9 +184,11 @@ def refine_grid(
     Only the intervals that fail are bisected, and only their two halves are checked again: one batched
     evaluation of ``M`` per round, at the midpoints of the failing intervals.
     """
+    from loopsqueal.stability._small_eigvals import eigvals  # numba: imported when first needed
+
     f = np.asarray(freq_hz, dtype=float)
     mats = np.asarray(matrices)
-    ev = np.linalg.eigvals(mats)
+    ev = eigvals(mats)
     if ev.shape[0] < 2 or ev.shape[1] == 0:
         return f, mats, ev, 0.0
     steps, passes = _pair_tests(ev[:-1], ev[1:], floor, axis_beyond)
@@ -208,7 +210,7 @@ def refine_grid(
             break
         mf = 0.5 * (lf + rf)
         mm = evaluate(mf)
-        me = np.linalg.eigvals(mm)
+        me = eigvals(mm)
         new_f.append(mf)
         new_m.append(mm)
         new_e.append(me)

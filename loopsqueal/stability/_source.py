@@ -40,7 +40,9 @@ class OpenLoopSource:
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of Q on the grid, (n_freq, m), computed once."""
         if self._eigenvalues is None:
-            self._eigenvalues = np.linalg.eigvals(self.open_loop)
+            from loopsqueal.stability._small_eigvals import eigvals  # numba: imported when first needed
+
+            self._eigenvalues = eigvals(self.open_loop)
         return self._eigenvalues
 
     @property
