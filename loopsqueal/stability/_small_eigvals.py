@@ -41,6 +41,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from loopsqueal._jit import cached_njit
+
 __all__ = ["MAX_ORDER", "MIN_BATCH", "eigvals"]
 
 #: Largest matrix order computed here; larger ones go to LAPACK.
@@ -50,14 +52,6 @@ MIN_BATCH = 8
 
 _EPS = float(np.finfo(np.float64).eps)
 _SAFE_MIN = float(np.finfo(np.float64).tiny)
-
-
-def _compile(fn):
-    """``njit`` with the on-disk cache where a cache directory is writable, without it where not."""
-    try:
-        return njit(cache=True)(fn)
-    except RuntimeError:  # numba: "cannot cache function ...: no locator available"
-        return njit(cache=False)(fn)
 
 
 def _cabs1(z):
@@ -249,7 +243,7 @@ _hessenberg = njit(_hessenberg)
 _wilkinson_shift = njit(_wilkinson_shift)
 _qr_sweep = njit(_qr_sweep)
 _eigvals_one = njit(_eigvals_one)
-_eigvals_stack = _compile(_eigvals_stack)
+_eigvals_stack = cached_njit(_eigvals_stack)
 
 #: Sweeps per matrix order before a matrix goes to LAPACK (zlahqr's limit).
 SWEEPS_PER_ORDER = 30

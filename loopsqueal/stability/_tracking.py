@@ -1,9 +1,9 @@
 """Internal: eigenvalues of a matrix function tracked continuously in frequency (the loci's curves).
 
-The eigenvalues LAPACK returns at neighbouring frequencies come in arbitrary order; joining them by
-index draws false crossings. Each step is matched to the previous one by nearest neighbour, and by the
-assignment of least total distance to the extrapolated loci (Hungarian algorithm) wherever the
-nearest-neighbour match is ambiguous, so each locus is a continuous curve.
+The eigenvalues of neighbouring frequencies come in arbitrary order; joining them by index draws
+false crossings. Each step is matched to the previous one by nearest neighbour, and by the assignment
+of least total distance to the extrapolated loci (an exact minimum, :func:`_assign_steps`) wherever
+the nearest-neighbour match is ambiguous, so each locus is a continuous curve.
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ from __future__ import annotations
 from itertools import permutations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 __all__ = ["track_eigenvalues"]
 
@@ -21,13 +20,15 @@ def track_eigenvalues(eigenvalues) -> np.ndarray:
 
     Each step is matched to the previous one by nearest neighbour (vectorised); where that is not a
     one-to-one match, or is ambiguous (a second candidate within 3 times the nearest distance), the
-    step is matched by the Hungarian algorithm on the distance to the linear extrapolation of the
+    step is matched by the assignment of least total distance to the linear extrapolation of the
     loci and to their last values.
 
     The matches are found as maps between LAPACK's raw orderings of neighbouring steps (a matching
     does not depend on how the loci are numbered), so the ambiguous steps are solved in batches --
     every step whose previous step is already matched at once, by enumerating the ``m!``
-    assignments for ``m <= 5`` -- and the loci follow by a parallel prefix composition of the maps.
+    assignments for ``m <= 5`` and by :func:`._small_assignment.assign` (compiled; scipy's
+    ``linear_sum_assignment`` beyond its order) for larger ``m`` -- and the loci follow by a parallel
+    prefix composition of the maps.
 
     Parameters
     ----------
@@ -93,8 +94,6 @@ def _assign_steps(ev, step_map, steps) -> np.ndarray:
         perms = np.array(list(permutations(range(m))))  # (m!, m), lexicographic
         total = cost[:, np.arange(m)[None, :], perms].sum(axis=2)  # (K, m!)
         return perms[np.argmin(total, axis=1)]
-    out = np.empty((steps.size, m), dtype=int)
-    for q in range(steps.size):
-        rows, cols = linear_sum_assignment(cost[q])
-        out[q] = cols[np.argsort(rows)]
-    return out
+    from loopsqueal.stability._small_assignment import assign  # numba: imported when first needed
+
+    return assign(cost)
