@@ -62,16 +62,6 @@ ABSOLUTE_FLOOR = 0.5
 MAX_ROUNDS = 14
 
 
-def _sizes(x, floor: float, beyond: float | None):
-    """The size each eigenvalue's move is measured against: ``max(|x|, floor)``, and with ``beyond``
-    at least the distance to the ray ``[beyond, +inf)`` of the real axis (:func:`_pair_tests`)."""
-    size = np.maximum(np.abs(x), floor)
-    if beyond is None:
-        return size
-    to_ray = np.where(x.real >= beyond, np.abs(x.imag), np.abs(x - beyond))
-    return np.maximum(size, to_ray)
-
-
 def _pair_tests(a, b, floor: float, beyond: float | None = None, *, near_axis: bool = True):
     """Relative steps and near-axis passes of intervals with end eigenvalues ``a``, ``b`` (k, m).
 
@@ -99,22 +89,13 @@ def _pair_tests(a, b, floor: float, beyond: float | None = None, *, near_axis: b
 
     No test on the two ends sees a dip after which the locus returns to where it was (a whole
     resonance circle between two points): that is what the density of the seed grid is for.
+
+    Computed in one compiled loop (:mod:`._pair_kernel`, the same operations as the numpy
+    formulation its test keeps).
     """
-    dist = np.abs(a[:, :, None] - b[:, None, :])  # (k, m left, m right)
-    d_ab, d_ba = dist.min(axis=2), dist.min(axis=1)
-    steps = np.maximum(
-        (d_ab / _sizes(a, floor, beyond)).max(axis=1), (d_ba / _sizes(b, floor, beyond)).max(axis=1)
-    )
-    if beyond is None or not near_axis:
-        return steps, None
-    passes = np.zeros(a.shape[0], dtype=bool)
-    for x, y, d, j in ((a, b, d_ab, dist.argmin(axis=2)), (b, a, d_ba, dist.argmin(axis=1))):
-        yj = np.take_along_axis(y, j, axis=1)
-        same_side = np.sign(x.imag) == np.sign(yj.imag)
-        near = np.minimum(np.abs(x.imag), np.abs(yj.imag)) < d
-        right = np.maximum(x.real, yj.real) + d >= beyond
-        passes |= np.any(same_side & near & right, axis=1)
-    return steps, passes
+    from loopsqueal.stability._pair_kernel import pair_tests  # numba: imported when first needed
+
+    return pair_tests(a, b, floor, beyond, near_axis)
 
 
 def locus_steps(eigenvalues, floor: float, beyond: float | None = None) -> np.ndarray:
