@@ -69,6 +69,7 @@ class SquealLoop:
     friction_gain: float = 1.0
     _held: tuple = field(init=False, repr=False, compare=False, default=None)
     _rational: dict = field(init=False, repr=False, compare=False, default_factory=dict)
+    _gains: dict = field(init=False, repr=False, compare=False, default_factory=dict)
 
     def __post_init__(self):
         contacts = tuple(self.contacts)
@@ -149,15 +150,24 @@ class SquealLoop:
                 return b.freq_hz
         return None
 
+    def _gain(self, name: str, make) -> np.ndarray:
+        """A friction gain made once (the loop is immutable); a copy each time, callers may write it."""
+        if name not in self._gains:
+            self._gains[name] = make()
+        return self._gains[name].copy()
+
     @property
     def k1(self) -> np.ndarray:
         """``K1 = friction_gain * blockdiag(N0_c/V0 dmu_c/dgamma_c)`` [N s/m], shape (3 n_c, 3 n_c)."""
-        return self.friction_gain * block_diagonal(np.array([c.k1(self.v0_m_s) for c in self.contacts]))
+        return self._gain(
+            "k1",
+            lambda: self.friction_gain * block_diagonal(np.array([c.k1(self.v0_m_s) for c in self.contacts])),
+        )
 
     @property
     def k2c_vectors(self) -> np.ndarray:
         """``mu_c + N0_c dmu_c/df3`` per contact [-], shape (n_c, 3)."""
-        return np.array([c.k2c for c in self.contacts])
+        return self._gain("k2c_vectors", lambda: np.array([c.k2c for c in self.contacts]))
 
     @property
     def k2c(self) -> np.ndarray:
