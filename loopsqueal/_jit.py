@@ -1,16 +1,22 @@
-"""Internal: numba's ``njit`` with its on-disk cache wherever a cache directory is writable.
+"""Internal: numba's ``njit`` with its on-disk cache where it can be, and compiled calls that Ctrl-C or
+SIGTERM interrupt cleanly.
 
-numba caches compiled code beside the module or, where that is read-only, in the user's cache
-directory; where neither can be written its ``cache=True`` raises at decoration. The compiled helpers
-(:mod:`loopsqueal.stability._small_eigvals`, :mod:`loopsqueal.stability._small_assignment`) then
-compile at first use in every process instead of failing.
+* numba caches compiled code beside the module or, where that is read-only, in the user's cache
+  directory; where neither can be written its ``cache=True`` raises at decoration.
+  :func:`cached_njit` then compiles at first use in every process instead of failing.
+* A signal that arrives while a compiled function runs has its Python handler run when numba boxes
+  the result (the command line turns SIGTERM and Ctrl-C into ``KeyboardInterrupt``): CPython then
+  reports ``SystemError: CPUDispatcher(...) returned a result with an exception set``, the
+  interrupt as its cause, and the command stopped with an internal error instead of its "stopped by
+  SIGTERM" line (seen in ``tests/cli/test_interrupt_lock.py``). :func:`call_compiled` raises the
+  interrupt itself.
 """
 
 from __future__ import annotations
 
 from numba import njit
 
-__all__ = ["cached_njit"]
+__all__ = ["cached_njit", "call_compiled"]
 
 
 def cached_njit(fn):
@@ -30,3 +36,27 @@ def cached_njit(fn):
         return njit(cache=True)(fn)
     except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
         return njit(cache=False)(fn)
+
+
+def call_compiled(fn, *args):
+    """Return ``fn(*args)`` for a compiled ``fn``; an interrupt that arrived during the call is raised
+    as itself, not as the ``SystemError`` CPython wraps it in (module docstring).
+
+    Parameters
+    ----------
+    fn : numba dispatcher
+        The compiled function.
+    *args
+        Its arguments.
+
+    Returns
+    -------
+    object
+        What ``fn`` returns.
+    """
+    try:
+        return fn(*args)
+    except SystemError as exc:
+        if isinstance(exc.__cause__, (KeyboardInterrupt, SystemExit)):
+            raise exc.__cause__ from None
+        raise

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loopsqueal._jit import cached_njit
+from loopsqueal._jit import cached_njit, call_compiled
 
 __all__ = ["pair_tests"]
 
@@ -118,5 +118,7 @@ def pair_tests(a, b, floor: float, beyond: float | None, near_axis: bool):
     b = np.ascontiguousarray(b, dtype=np.complex128)
     with_ray = beyond is not None
     want = with_ray and near_axis
-    steps, passes = _kernel(a, b, float(floor), float(beyond) if with_ray else 0.0, with_ray, want)
+    steps, passes = call_compiled(
+        _kernel, a, b, float(floor), float(beyond) if with_ray else 0.0, with_ray, want
+    )
     return steps, (passes if want else None)

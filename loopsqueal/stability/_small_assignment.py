@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loopsqueal._jit import cached_njit
+from loopsqueal._jit import cached_njit, call_compiled
 
 __all__ = ["MAX_ORDER", "assign"]
 
@@ -89,4 +89,4 @@ def assign(cost) -> np.ndarray:
             rows, cols = linear_sum_assignment(c[k])
             out[k] = cols[np.argsort(rows)]
         return out
-    return _assign_stack(c)
+    return call_compiled(_assign_stack, c)

@@ -41,7 +41,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from loopsqueal._jit import cached_njit
+from loopsqueal._jit import cached_njit, call_compiled
 
 __all__ = ["MAX_ORDER", "MIN_BATCH", "eigvals"]
 
@@ -278,7 +278,7 @@ def eigvals(a, *, sweeps_per_order: int = SWEEPS_PER_ORDER) -> np.ndarray:
         return np.linalg.eigvals(a)
     m = a.shape[-1]
     flat = np.ascontiguousarray(a.reshape(-1, m, m), dtype=np.complex128)
-    out, ok = _eigvals_stack(flat, int(sweeps_per_order))
+    out, ok = call_compiled(_eigvals_stack, flat, int(sweeps_per_order))
     if not ok.all():
         out[~ok] = np.linalg.eigvals(flat[~ok])
     return out.reshape(a.shape[:-1])

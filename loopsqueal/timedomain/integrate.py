@@ -329,6 +329,7 @@ def _run_compiled(
     """The nonlinear loop in :func:`.compiled_step.run_steps`, ``every`` steps a call (the progress
     bar's updates), from the products ``(c_phi, c_g0, g1, tol)`` and the start ``(x, y, r, jr, u)``;
     returns the Newton and unconverged counts and the number of records."""
+    from loopsqueal._jit import call_compiled
     from loopsqueal.timedomain.compiled_step import run_steps
 
     contiguous = np.ascontiguousarray
@@ -339,8 +340,8 @@ def _run_compiled(
     counts[0] = 1  # row 0 holds the initial state
     for first in range(1, n_steps + 1, every):
         last = min(first + every - 1, n_steps)
-        step = run_steps(kernel, mats, disc.dt_s, state, first, last, record_every, jacobian_every,
-                         max_newton, records, counts)  # fmt: skip
+        step = call_compiled(run_steps, kernel, mats, disc.dt_s, state, first, last, record_every,
+                             jacobian_every, max_newton, records, counts)  # fmt: skip
         if counts[3]:
             raise InputError(f"integration diverged at t = {step * disc.dt_s:.6g} s: reduce dt_s")
         bar.update(last - first + 1)
