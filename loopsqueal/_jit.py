@@ -8,15 +8,21 @@ SIGTERM interrupt cleanly.
   the result (the command line turns SIGTERM and Ctrl-C into ``KeyboardInterrupt``): CPython then
   reports ``SystemError: CPUDispatcher(...) returned a result with an exception set``, the
   interrupt as its cause, and the command stopped with an internal error instead of its "stopped by
-  SIGTERM" line (seen in ``tests/cli/test_interrupt_lock.py``). :func:`call_compiled` raises the
-  interrupt itself.
+  SIGTERM" line (seen in ``tests/cli/test_interrupt_lock.py``). :func:`call_compiled` holds
+  SIGINT and SIGTERM for the call (``pthread_sigmask``; they are handled as it returns, in Python)
+  and, where a signal still slips through, raises the interrupt itself.
 """
 
 from __future__ import annotations
 
+import signal
+
 from numba import njit
 
 __all__ = ["cached_njit", "call_compiled"]
+
+#: Signals held while a compiled function runs (delivered when it returns).
+_HELD = {signal.SIGINT, signal.SIGTERM}
 
 
 def cached_njit(fn):
@@ -54,9 +60,15 @@ def call_compiled(fn, *args):
     object
         What ``fn`` returns.
     """
+    held = _HELD if hasattr(signal, "pthread_sigmask") else None
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, held) if held else None
     try:
         return fn(*args)
     except SystemError as exc:
-        if isinstance(exc.__cause__, (KeyboardInterrupt, SystemExit)):
-            raise exc.__cause__ from None
+        cause = exc.__cause__ or exc.__context__
+        if isinstance(cause, (KeyboardInterrupt, SystemExit)):
+            raise cause from None
         raise
+    finally:
+        if held:
+            signal.pthread_sigmask(signal.SIG_SETMASK, before)  # a held signal is handled now, in Python
