@@ -3,7 +3,8 @@ SIGTERM interrupt cleanly.
 
 * numba caches compiled code beside the module or, where that is read-only, in the user's cache
   directory; where neither can be written its ``cache=True`` raises at decoration.
-  :func:`cached_njit` then compiles at first use in every process instead of failing.
+  :func:`cached_njit` then compiles at first use in every process instead of failing. Every compiled
+  function of the package is made by it (the time domain's step, the frequency criteria's kernels).
 * A signal that arrives while a compiled function runs has its Python handler run when numba boxes
   the result (the command line turns SIGTERM and Ctrl-C into ``KeyboardInterrupt``): CPython then
   reports ``SystemError: CPUDispatcher(...) returned a result with an exception set``, the

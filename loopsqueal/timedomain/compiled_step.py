@@ -36,8 +36,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from loopsqueal._jit import cached_njit
 from loopsqueal.timedomain.contact_law import _FLOOR, _REL, NonlinearContactLaw
 
 __all__ = ["KernelLaw", "kernel_law", "run_steps"]
@@ -157,7 +157,7 @@ def kernel_law(law) -> KernelLaw | None:
     )
 
 
-@njit(cache=True)
+@cached_njit
 def _basis(t, n, x, out):
     """Cubic B-spline basis at ``x``: the knot span ``i`` (A2.1, clamped to the table) and the four
     non-zero functions ``B_{i-3..i}`` in ``out`` (A2.2)."""
@@ -187,7 +187,7 @@ def _basis(t, n, x, out):
     return i
 
 
-@njit(cache=True)
+@cached_njit
 def _row_mu(p, c, g, load, mu):
     """``mu`` (3,) of contact ``c`` at creepage ``g`` (3,) and load > 0 (SurfaceStack.mu, one row);
     returns 1 when the state was brought onto the table's edge."""
@@ -236,7 +236,7 @@ def _row_mu(p, c, g, load, mu):
     return outside
 
 
-@njit(cache=True)
+@cached_njit
 def _forces(p, y, with_jacobian, u, jac, outside):
     """The law's forces ``u`` (n_c, 4) at outputs ``y`` (n_c, 4) and, when asked, the Jacobian
     ``jac`` (n_c, 4, 4) (NonlinearContactLaw.forces); counts table-edge states into ``outside``."""
@@ -288,7 +288,7 @@ def _forces(p, y, with_jacobian, u, jac, outside):
         jac[c, 3, 3] = dn
 
 
-@njit(cache=True)
+@cached_njit
 def _remainder(p, j0, y, with_jacobian, jr, r, u, outside):
     """``r = u(y) - J0 y`` and, when asked, ``jr = blockdiag(du/dy) - J0`` (integrate_loop's
     ``remainder``); ``u`` (4 n_c,) receives the forces."""
@@ -306,7 +306,7 @@ def _remainder(p, j0, y, with_jacobian, jr, r, u, outside):
                     jr[4 * c + i, 4 * c + j] += jac[c, i, j]
 
 
-@njit(cache=True)
+@cached_njit
 def _exceeds(res, tol):
     for i in range(res.size):
         if abs(res[i]) > tol[i]:
@@ -314,7 +314,7 @@ def _exceeds(res, tol):
     return False
 
 
-@njit(cache=True)
+@cached_njit
 def _size(res, tol):
     out = 0.0
     for i in range(res.size):
@@ -322,12 +322,12 @@ def _size(res, tol):
     return out
 
 
-@njit(cache=True)
+@cached_njit
 def _finite(a, b):
     return np.isfinite(a).all() and np.isfinite(b).all()
 
 
-@njit(cache=True)
+@cached_njit
 def run_steps(p, mats, dt, state, first, last, record_every, jacobian_every, max_newton, records, counts):
     """Steps ``first..last`` of :func:`~.integrate.integrate_loop`'s nonlinear loop.
 
