@@ -5,8 +5,9 @@ task, :func:`run_chunk` -- one chunk of cases with exactly one BLAS thread in ev
 reproducibility promise of :mod:`loopsqueal.studies.montecarlo`):
 
 * :class:`SerialExecutor` -- in the calling process (``workers=1``);
-* :func:`_process_pool` -- local worker processes started fresh (``spawn``) with one BLAS thread each,
-  ignoring SIGINT (the parent stops them) and dying with their parent;
+* :func:`_process_pool` -- local worker processes, forked where that is safe (:func:`_start_method`)
+  and spawned elsewhere, with one BLAS thread each, ignoring SIGINT (the parent stops them) and
+  dying with their parent;
 * :class:`DaskExecutor` / :func:`dask_executor` -- a Dask ``distributed`` cluster, local or joined by
   its scheduler's address (:func:`check_scheduler_address`).
 
@@ -107,9 +108,20 @@ def _watch_parent(parent_pid: int) -> None:
 
 
 def _worker_init(parent_pid: int) -> None:
-    """Start of each local worker: ignore SIGINT (the parent stops the workers itself) and die with
-    the parent: ``PR_SET_PDEATHSIG`` on Linux, and a thread that watches the parent PID everywhere."""
+    """Start of each local worker: ignore SIGINT (the parent stops the workers itself), take the
+    default action on SIGTERM and SIGHUP (a forked worker inherits the command's handlers, which
+    raise in Python), let go of the run locks a fork inherited, and die with the parent:
+    ``PR_SET_PDEATHSIG`` on Linux, and a thread that watches the parent PID everywhere."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+        if sig is not None:
+            signal.signal(sig, signal.SIG_DFL)
+    rundir = sys.modules.get("loopsqueal.studies.rundir")
+    if rundir is not None:  # forked: the parent's flock descriptors; closing ours leaves its locks held
+        for fd, _depth in rundir._HELD.values():
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        rundir._HELD.clear()
     if sys.platform.startswith("linux"):
         with contextlib.suppress(Exception):
             import ctypes
@@ -121,10 +133,30 @@ def _worker_init(parent_pid: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True, name="watch-parent").start()
 
 
+def _start_method() -> str:
+    """How the local workers start: ``"fork"`` on Linux when this process runs no Python thread but
+    its main one, else ``"spawn"``.
+
+    A forked worker starts at once with the parent's imports and its loaded wheel and rail (a spawned
+    one re-imports NumPy, SciPy and loopsqueal, ~1 s a worker here), and it leaves through
+    ``os._exit``, without the interpreter's ~0.3 s finalisation: together ~1 s of a 450-case study on
+    two workers. Forking is safe only where no other thread can hold a lock at that instant: the C
+    threads of OpenBLAS's pools are (it stops them around ``fork`` with ``pthread_atfork``), a
+    Python thread (a notebook kernel's, a progress bar's monitor) is not, and macOS's system
+    libraries are not fork-safe at all; those cases spawn.
+    """
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
+        return "fork"
+    return "spawn"
+
+
 def _process_pool(workers: int) -> ProcessPoolExecutor:
-    """Worker processes started fresh ("spawn") with one BLAS thread each: the workers are the
-    parallelism, and a BLAS thread pool inherited through ``fork`` would oversubscribe the cores."""
+    """Local worker processes (forked or spawned, :func:`_start_method`) with one BLAS thread each:
+    the workers are the parallelism. The thread variables say one while they start, and every chunk
+    runs inside :func:`one_blas_thread`, so a BLAS pool inherited through ``fork`` cannot
+    oversubscribe the cores."""
     import multiprocessing
+    import warnings
 
     saved = {v: os.environ.get(v) for v in _THREAD_VARS}
     for v in _THREAD_VARS:
@@ -132,13 +164,16 @@ def _process_pool(workers: int) -> ProcessPoolExecutor:
     try:
         pool = ProcessPoolExecutor(
             workers,
-            mp_context=multiprocessing.get_context("spawn"),
+            mp_context=multiprocessing.get_context(_start_method()),
             initializer=_worker_init,
             initargs=(os.getpid(),),
         )
-        # start the workers now, while the environment says one thread
-        for f in [pool.submit(int, 0) for _ in range(workers)]:
-            f.result()
+        # start the workers now, while the environment says one thread. Python >= 3.12 warns on a
+        # fork while any OS thread runs; _start_method forks only when the others are BLAS's C threads
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", r".*multi-threaded, use of fork\(\)", DeprecationWarning)
+            for f in [pool.submit(int, 0) for _ in range(workers)]:
+                f.result()
     finally:
         for v, val in saved.items():
             if val is None:

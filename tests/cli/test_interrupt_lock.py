@@ -67,7 +67,7 @@ def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path,
     try:
         wait_for(lambda: parts_of(out), 60, "the first finished chunk", proc, step=0.02)
         procs = _tree(proc)
-        assert len(procs) >= 3  # the run and its two workers (and the resource tracker)
+        assert len(procs) >= 3  # the run and its two workers (and a spawned pool's resource tracker)
         os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal: the workers get it too
         _, err = proc.communicate(timeout=60)
         assert proc.returncode == 130
@@ -95,7 +95,9 @@ def test_sigint_to_the_process_group_stops_cleanly_and_resume_finishes(tmp_path,
 
 def test_sigkill_leaves_no_process_and_the_stale_lock_is_taken_over(tmp_path, caplog):
     out = tmp_path / "out"
-    argv = ["run", CASE, "--cases", "30", "--criteria", "max-eig", "--out", str(out)]
+    # 150 cases: with forked workers (no start-up of their own) 30 cases were all computed by the time
+    # the parent, importing xarray for its first part, had written it
+    argv = ["run", CASE, "--cases", "150", "--criteria", "max-eig", "--out", str(out)]
     proc = _start(out, *argv[2:-2], "--workers", "2")
     procs = []
     try:
