@@ -47,7 +47,6 @@ from pathlib import Path
 
 import numpy as np
 
-from loopsqueal._files import atomic_path
 from loopsqueal.studies.evaluate import ChunkResult, load_context
 from loopsqueal.studies.executors import (
     DEFAULT_CONNECT_TIMEOUT_S,
@@ -63,6 +62,13 @@ from loopsqueal.studies.executors import (
 )
 from loopsqueal.studies.results import CRITERION_NAMES, StudyResult
 from loopsqueal.studies.rundir import directory_state, run_lock
+from loopsqueal.studies.study_dataset import (
+    assemble,
+    import_results_libraries,
+    part_dataset,
+    read_part,
+    write_netcdf,
+)
 from loopsqueal.studies.uncertain import UncertainCase, load_uncertain_case
 from loopsqueal.validation import InputError, RunFailed
 
@@ -85,7 +91,6 @@ __all__ = [
 DEFAULT_CHUNK_SIZE = 10
 #: Result stores of a study with an output directory.
 RESULT_FORMATS = ("netcdf", "zarr")
-_RUN_KEYS = ("case_digest", "seed", "n_cases", "chunk_size", "criteria")
 #: A Dask run with no worker for this long fails (StudyFailed) [s].
 DEFAULT_LOST_WORKERS_TIMEOUT_S = 60.0
 
@@ -111,138 +116,11 @@ class StudyFailed(RunFailed):
     """The study could not go on (a worker process died, every Dask worker gone); parts are kept."""
 
 
-_INST = ("case", "criterion", "freq_hz", "growth_rate_per_s", "eigenvalue_real", "mode_index")
-
-
 def _chunks(n: int, chunk_size: int, finished: set):
     """The chunks still to compute, one at a time: consecutive index ranges ``[k c, (k + 1) c)``."""
     for k in range((n + chunk_size - 1) // chunk_size):
         if k not in finished:
             yield tuple(range(k * chunk_size, min(n, (k + 1) * chunk_size)))
-
-
-def _part_dataset(res: ChunkResult, attrs: dict, input_names):
-    import xarray as xr
-
-    data = {
-        "case_index": (("case",), res.case_index.astype(np.int32)),
-        "inputs": (("case", "input"), res.inputs),
-        "active_contacts": (("case",), res.active_contacts.astype(np.int32)),
-    }
-    for k in _INST:
-        v = res.rows[k]
-        data[f"inst_{k}"] = (("instability",), v.astype(np.int32) if v.dtype.kind == "i" else v)
-    data["input_name"] = (("input",), np.array(list(input_names), dtype=str))
-    return xr.Dataset(data, attrs=attrs)
-
-
-def _write_nc(ds, path: Path) -> None:
-    with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="scipy")
-
-
-def _read_part(path: Path, attrs: dict) -> ChunkResult:
-    import xarray as xr
-
-    with xr.open_dataset(path, engine="scipy") as ds:
-        for key in ("case_digest", "seed", "n_cases", "chunk_size", "criteria"):
-            have = ds.attrs.get(key)
-            have = have.item() if hasattr(have, "item") else have
-            if str(have) != str(attrs[key]):
-                raise InputError(
-                    f"--resume: {path} belongs to another run ({key} = {have!r}, this run "
-                    f"{attrs[key]!r}); use another --out directory or run without --resume"
-                )
-        rows = {k: np.asarray(ds[f"inst_{k}"].values) for k in _INST}
-        return ChunkResult(
-            np.asarray(ds["case_index"].values),
-            np.asarray(ds["inputs"].values),
-            np.asarray(ds["active_contacts"].values),
-            rows,
-        )
-
-
-def _background(case: UncertainCase, wheel_override):
-    """|Y^w| at the driving contact of the centre case, lateral and normal (background of Figs 6.9, 7.8).
-
-    The driving contact is the one with the largest falling ratio (the falling friction that can
-    destabilise; the first contact when none falls). Returns ``(freq_hz, |Y_yy|, |Y_zz|, index)``.
-    """
-    from loopsqueal.frames import ContactPoint
-    from loopsqueal.stability import mode_aware_grid
-
-    ctx = load_context(case, wheel_override)
-    det = case.case_dict(case.centre())
-    falls = [c["friction"].get("falling_ratio", 0.0) for c in det["contact"]]
-    k = int(np.argmax(falls))
-    c = det["contact"][k]
-    point = ContactPoint.from_mm_deg(c["wheel_pos_mm"], c["angle_deg"], "c1")
-    hi = ctx.band_hz[1] if ctx.band_hz else 1.2 * float(np.max(ctx.wheel.freq_hz))
-    from loopsqueal.loop import build_loop
-    from loopsqueal.studies.batch_contacts import build_contacts
-
-    loop = build_loop(ctx.wheel, build_contacts([det], [det["loop"]["v0_m_s"]])[0], det["loop"]["v0_m_s"])
-    f = mode_aware_grid(loop, (10.0, hi), points_per_mode=8)
-    y = ctx.wheel.mobility(f, points=[point])
-    return f, np.abs(y[:, 1, 1]), np.abs(y[:, 2, 2]), k
-
-
-def _assemble(case: UncertainCase, parts: list, attrs: dict, wheel_override):
-    import xarray as xr
-
-    idx = np.concatenate([p.case_index for p in parts])
-    order = np.argsort(idx)
-    inputs = np.concatenate([p.inputs for p in parts])[order]
-    active = np.concatenate([p.active_contacts for p in parts])[order]
-    rows = {k: np.concatenate([p.rows[k] for p in parts]) for k in _INST}
-    o = np.lexsort((rows["freq_hz"], rows["criterion"], rows["case"]))
-    rows = {k: v[o] for k, v in rows.items()}
-    static, extra = _static(case, wheel_override)
-    data = {
-        "inputs": (("case", "input"), inputs),
-        "active_contacts": (("case",), active.astype(np.int32)),
-        **static,
-    }
-    for k in _INST:
-        v = rows[k]
-        data[f"inst_{k}"] = (
-            ("instability",),
-            v.astype(np.int32) if v.dtype.kind in "iu" else v.astype(float),
-        )
-    ds = xr.Dataset(
-        data,
-        coords={
-            "case": np.arange(idx.size, dtype=np.int32),
-            "input": np.arange(len(case.entries), dtype=np.int32),
-        },
-        attrs={**attrs, **extra},
-    )
-    return ds
-
-
-def _static(case: UncertainCase, wheel_override):
-    """The variables and attributes of a study's results that do not depend on the cases."""
-    from loopsqueal.studies.bands import mode_label
-
-    wheel = load_context(case, wheel_override).wheel
-    labels = [mode_label(wheel.labels, k) for k in range(wheel.n_modes)]
-    f_bg, y_t, y_n, k_bg = _background(case, wheel_override)
-    static = {
-        "mode_freq_hz": (("mode",), np.asarray(wheel.freq_hz, dtype=float)),
-        "mode_damping_ratio": (("mode",), np.asarray(wheel.damping_ratio, dtype=float)),
-        "mode_label": (("mode",), np.array(labels, dtype=str)),
-        "mobility_freq_hz": (("mobility_freq",), f_bg),
-        "mobility_tangential": (("mobility_freq",), y_t),
-        "mobility_normal": (("mobility_freq",), y_n),
-        "input_name": (("input",), np.array(list(case.input_names), dtype=str)),
-    }
-    extra = {
-        "case_name": case.name,
-        "title": str(case.template.get("title", case.name)),
-        "criterion_names": ",".join(CRITERION_NAMES),
-        "mobility_contact": int(k_bg),
-    }
-    return static, extra
 
 
 def _progress(total: int, enabled):
@@ -398,14 +276,14 @@ def run_study(
                         f"--resume: {str(out)!r} holds no run to continue (no parts/, no results.nc){what}: "
                         "drop --resume to start one"
                     )
-                done = [_read_part(p, attrs) for p in sorted(parts_dir.glob("part_*.nc"))]
+                done = [read_part(p, attrs) for p in sorted(parts_dir.glob("part_*.nc"))]
             else:
                 for p in parts_dir.glob("part_*.nc") if parts_dir.is_dir() else ():
                     p.unlink()
             parts_dir.mkdir(parents=True, exist_ok=True)
             ds = run.compute(workers, executor, parts_dir, done, lost_workers_timeout_s)
             try:
-                _write_nc(ds, out / "results.nc")
+                write_netcdf(ds, out / "results.nc")
             except KeyboardInterrupt as exc:  # every part is kept: --resume assembles them
                 signum = getattr(exc, "signum", signal.SIGINT)
                 raise StudyInterrupted(run.n, run.n, parts_dir, signum) from None
@@ -457,11 +335,15 @@ class _Run:
             window = _window(executor)
             nxt = next(queue, None)
             no_workers_since = None
+            warmed = False
             with _progress(self.n - n_done, self.progress) as bar:
                 while nxt is not None or pending:
                     while nxt is not None and len(pending) < window:
                         pending[self._submit(executor, nxt)] = nxt
                         nxt = next(queue, None)
+                    if not warmed:
+                        import_results_libraries()  # while the first chunks compute
+                        warmed = True
                     ready, _ = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
                     if not ready:
                         no_workers_since = self._check_workers(
@@ -475,8 +357,8 @@ class _Run:
                         if sink is not None:
                             sink.add(res)  # written in chunk order; nothing kept here
                         elif parts_dir is not None:
-                            _write_nc(
-                                _part_dataset(res, self.attrs, self.case.input_names),
+                            write_netcdf(
+                                part_dataset(res, self.attrs, self.case.input_names),
                                 parts_dir / f"part_{int(res.case_index[0]):07d}.nc",
                             )
                         if sink is None:
@@ -509,7 +391,7 @@ class _Run:
                     ) from None
         if sink is not None:
             return None  # the store is finished by its owner (zarr_results.run_zarr)
-        return _assemble(self.case, done, self.attrs, self.wheel_override)
+        return assemble(self.case, done, self.attrs, self.wheel_override)
 
     def _kept(self, n_done: int, parts_dir) -> str:
         if parts_dir is None:

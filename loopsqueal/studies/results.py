@@ -33,9 +33,11 @@ import numpy as np
 from loopsqueal.studies.bands import find_bands
 from loopsqueal.validation import InputError, require_choice
 
-__all__ = ["StudyResult", "open_results", "CRITERION_NAMES"]
+__all__ = ["StudyResult", "open_results", "CRITERION_NAMES", "INSTABILITY_FIELDS"]
 
 CRITERION_NAMES = ("poles", "max-eig", "loci")
+#: The fields of the instability rows (variables ``inst_<field>``, above).
+INSTABILITY_FIELDS = ("case", "criterion", "freq_hz", "growth_rate_per_s", "eigenvalue_real", "mode_index")
 
 
 @dataclass(frozen=True, eq=False)

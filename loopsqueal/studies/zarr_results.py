@@ -28,10 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
+from loopsqueal.studies.results import INSTABILITY_FIELDS
+
 __all__ = ["ZARR_NAME", "ZarrResults", "zarr_state", "open_zarr_results", "run_zarr"]
 
 ZARR_NAME = "results.zarr"
-_INST = ("case", "criterion", "freq_hz", "growth_rate_per_s", "eigenvalue_real", "mode_index")
 _INT = ("case", "criterion", "mode_index")
 #: Cases per storage chunk of the per-case arrays, and rows per storage chunk of the instabilities.
 _CASE_BLOCK = 1000
@@ -100,7 +101,7 @@ class ZarrResults:
             self.group = zarr.open_group(str(self.path), mode="r+")
             self.committed = int(self.group.attrs["committed_chunks"])
             self.rows = int(self.group.attrs["committed_rows"])
-            for k in _INST:  # rows appended after the last commit are dropped (recomputed)
+            for k in INSTABILITY_FIELDS:  # rows appended after the last commit are dropped (recomputed)
                 self.group[f"inst_{k}"].resize((self.rows,))
         else:
             if self.path.exists():
@@ -141,7 +142,7 @@ class ZarrResults:
                 fill_value=0,
                 dimension_names=("case",),
             )
-            for k in _INST:
+            for k in INSTABILITY_FIELDS:
                 g.create_array(
                     f"inst_{k}",
                     shape=(0,),
@@ -186,7 +187,7 @@ class ZarrResults:
         o = np.lexsort((res.rows["freq_hz"], res.rows["criterion"], res.rows["case"]))
         m = int(o.size)
         if m:
-            for k in _INST:
+            for k in INSTABILITY_FIELDS:
                 arr = g[f"inst_{k}"]
                 arr.resize((self.rows + m,))
                 arr[self.rows : self.rows + m] = res.rows[k][o].astype(arr.dtype)
@@ -279,11 +280,11 @@ def run_zarr(run, out: Path, attrs: dict, resume: bool, workers, executor, lost_
     InputError
         ``resume`` with no store in ``out``, or another run's store there.
     """
-    from loopsqueal.studies.montecarlo import _RUN_KEYS, _static
+    from loopsqueal.studies.study_dataset import RUN_KEYS, static_variables
     from loopsqueal.validation import InputError
 
     store = out / ZARR_NAME
-    state, detail = zarr_state(store, attrs, _RUN_KEYS)
+    state, detail = zarr_state(store, attrs, RUN_KEYS)
     if resume:
         if state == "complete":
             return open_zarr_results(store), True
@@ -301,5 +302,5 @@ def run_zarr(run, out: Path, attrs: dict, resume: bool, workers, executor, lost_
         store, run.n, run.chunk_size, len(run.case.entries), attrs, resume and state == "partial"
     )
     run.compute(workers, executor, store, [], lost_timeout_s, sink=sink)
-    static, extra = _static(run.case, run.wheel_override)
+    static, extra = static_variables(run.case, run.wheel_override)
     return sink.finish(static, extra), False
