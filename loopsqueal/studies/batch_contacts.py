@@ -1,4 +1,5 @@
-"""The contacts of many drawn cases at once: one Hertz and one linearisation call per friction law.
+"""The contacts of many drawn cases at once: one Hertz call per set of elastic constants and one
+linearisation call per friction law.
 
 A Monte-Carlo worker holds cases that differ in their loads, creepages, radii and in the falling-law
 parameters ``lambda`` and ``kappa`` (thesis Tables 6.1, 7.1, 7.3 draw ``kappa`` per case). The contact
@@ -57,24 +58,27 @@ def build_contacts(cases: list, v0_m_s) -> list:
     stiffness = np.empty(len(flat))
     lins: list = [None] * len(flat)
     groups: dict = {}
+    hertz_groups: dict = {}  # contacts of the same elastic constants: one Hertz call
     for j, (_, k, c) in enumerate(flat):
         if "contact_stiffness_n_per_m" in c:
             stiffness[j] = c["contact_stiffness_n_per_m"]
         else:
-            radii = [c[r] * 1e-3 for r in _RADII]
-            hz = hertz_contact(
-                n0[j],
-                *radii,
-                contact_angle_rad=angle[j],
-                **{e: c[e] for e in ("young_pa", "poisson") if e in c},
-            )
-            stiffness[j] = float(hz.stiffness_n_per_m)
+            hertz_groups.setdefault((c.get("young_pa"), c.get("poisson")), []).append(j)
         fr = read_friction_table(f"contact[{k}].friction", c["friction"])
         if isinstance(fr, PrescribedFriction):
             lins[j] = PrescribedLinearisation(fr.dmu_dgamma, fr.k2c)
         else:
             key = (fr.name, fr.law.group_key(fr.parameters), c.get("young_pa"), c.get("poisson"))
             groups.setdefault(key, []).append((j, fr))
+    for (young, poisson), rows in hertz_groups.items():
+        elastic = {e: v for e, v in (("young_pa", young), ("poisson", poisson)) if v is not None}
+        hz = hertz_contact(
+            n0[rows],
+            *(np.array([flat[j][2][r] * 1e-3 for j in rows]) for r in _RADII),
+            contact_angle_rad=angle[rows],
+            **elastic,
+        )
+        stiffness[rows] = hz.stiffness_n_per_m
     for (_, _, young, poisson), members in groups.items():
         rows = [j for j, _ in members]
         tables = [fr for _, fr in members]
