@@ -11,7 +11,8 @@ SIGTERM interrupt cleanly.
   interrupt as its cause, and the command stopped with an internal error instead of its "stopped by
   SIGTERM" line (seen in ``tests/cli/test_interrupt_lock.py``). :func:`call_compiled` holds
   SIGINT and SIGTERM for the call (``pthread_sigmask``; they are handled as it returns, in Python)
-  and, where a signal still slips through, raises the interrupt itself.
+  where either has a Python handler -- a study's workers have none, and skip the ~3 us a call -- and,
+  where a signal still slips through, raises the interrupt itself.
 """
 
 from __future__ import annotations
@@ -20,10 +21,21 @@ import signal
 
 from numba import njit
 
+try:  # the C module under ``signal``: its calls skip the enum conversions (~0.1 us a call, not ~2)
+    import _signal as _raw_signal
+except ImportError:  # pragma: no cover - not CPython
+    _raw_signal = signal
+
 __all__ = ["cached_njit", "call_compiled"]
 
 #: Signals held while a compiled function runs (delivered when it returns).
-_HELD = {signal.SIGINT, signal.SIGTERM}
+_HELD = (int(signal.SIGINT), int(signal.SIGTERM))
+_CAN_HOLD = hasattr(signal, "pthread_sigmask")
+
+
+def _python_handler_installed() -> bool:
+    """True when SIGINT or SIGTERM has a Python handler (one that can raise while numba boxes)."""
+    return any(callable(_raw_signal.getsignal(s)) for s in _HELD)
 
 
 def cached_njit(fn):
@@ -61,8 +73,9 @@ def call_compiled(fn, *args):
     object
         What ``fn`` returns.
     """
-    held = _HELD if hasattr(signal, "pthread_sigmask") else None
-    before = signal.pthread_sigmask(signal.SIG_BLOCK, held) if held else None
+    # a worker (SIGINT ignored, SIGTERM by default) has no handler to hold: ~3 us saved a call
+    hold = _CAN_HOLD and _python_handler_installed()
+    before = _raw_signal.pthread_sigmask(signal.SIG_BLOCK, _HELD) if hold else None
     try:
         return fn(*args)
     except SystemError as exc:
@@ -71,5 +84,5 @@ def call_compiled(fn, *args):
             raise cause from None
         raise
     finally:
-        if held:
-            signal.pthread_sigmask(signal.SIG_SETMASK, before)  # a held signal is handled now, in Python
+        if hold:
+            _raw_signal.pthread_sigmask(signal.SIG_SETMASK, before)  # a held signal is handled now

@@ -3,6 +3,8 @@ interrupts raised as themselves."""
 
 from __future__ import annotations
 
+import signal
+
 import numba
 import pytest
 
@@ -51,3 +53,28 @@ def test_an_interrupt_during_a_compiled_call_is_raised_as_itself(interrupt):
     with pytest.raises(SystemError, match="another"):
         _jit.call_compiled(other)
     assert _jit.call_compiled(_jit.cached_njit(_add), 1, 2) == 3
+
+
+def _mask_now():
+    return signal.pthread_sigmask(signal.SIG_BLOCK, [])
+
+
+@pytest.mark.skipif(not hasattr(signal, "pthread_sigmask"), reason="no signal masks here")
+def test_signals_are_held_only_where_a_python_handler_could_raise(monkeypatch):
+    """Held under the command's handlers (Python's own SIGINT handler raises KeyboardInterrupt); not
+    in a study's worker, which ignores SIGINT and leaves SIGTERM at its default: there no handler can
+    run in Python, and the two mask changes (~3 us) are skipped. Reference: the thread's own mask."""
+    old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        held = _jit.call_compiled(_mask_now)
+        assert {signal.SIGINT, signal.SIGTERM} <= held
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        assert not {signal.SIGINT, signal.SIGTERM} & _jit.call_compiled(_mask_now)
+        signal.signal(signal.SIGTERM, lambda *a: None)
+        assert {signal.SIGINT, signal.SIGTERM} <= _jit.call_compiled(_mask_now)
+        assert not {signal.SIGINT, signal.SIGTERM} & _mask_now()  # released after the call
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
