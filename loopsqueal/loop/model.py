@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from loopsqueal.blocks import FrequencyDataBlock, as_block, is_exact, is_rational
+from loopsqueal.loop._open_loop_kernel import open_loop_q
 from loopsqueal.loop.algebra import block_diagonal, k2c_matrix, normal_indices, open_loop_matrices
 from loopsqueal.loop.contacts import LoopContact
 from loopsqueal.loop.response import LoopResponse
@@ -150,24 +151,31 @@ class SquealLoop:
                 return b.freq_hz
         return None
 
-    def _gain(self, name: str, make) -> np.ndarray:
-        """A friction gain made once (the loop is immutable); a copy each time, callers may write it."""
-        if name not in self._gains:
-            self._gains[name] = make()
-        return self._gains[name].copy()
+    @property
+    def _k1(self) -> np.ndarray:
+        """:attr:`k1` itself, not a copy: for the loop's own evaluations, which do not write it."""
+        if "k1" not in self._gains:
+            self._gains["k1"] = self.friction_gain * block_diagonal(
+                np.array([c.k1(self.v0_m_s) for c in self.contacts])
+            )
+        return self._gains["k1"]
+
+    @property
+    def _k2c_vectors(self) -> np.ndarray:
+        """:attr:`k2c_vectors` itself, not a copy (as :attr:`_k1`)."""
+        if "k2c_vectors" not in self._gains:
+            self._gains["k2c_vectors"] = np.array([c.k2c for c in self.contacts])
+        return self._gains["k2c_vectors"]
 
     @property
     def k1(self) -> np.ndarray:
         """``K1 = friction_gain * blockdiag(N0_c/V0 dmu_c/dgamma_c)`` [N s/m], shape (3 n_c, 3 n_c)."""
-        return self._gain(
-            "k1",
-            lambda: self.friction_gain * block_diagonal(np.array([c.k1(self.v0_m_s) for c in self.contacts])),
-        )
+        return self._k1.copy()
 
     @property
     def k2c_vectors(self) -> np.ndarray:
         """``mu_c + N0_c dmu_c/df3`` per contact [-], shape (n_c, 3)."""
-        return self._gain("k2c_vectors", lambda: np.array([c.k2c for c in self.contacts]))
+        return self._k2c_vectors.copy()
 
     @property
     def k2c(self) -> np.ndarray:
@@ -478,7 +486,7 @@ class SquealLoop:
         numpy.ndarray, shape (n, 3 n_c, 3 n_c)
             ``Q`` [-], complex.
         """
-        return open_loop_matrices(self.mobility_at(s, frozen_rail=frozen_rail), self.k1, self.k2c_vectors)[2]
+        return open_loop_q(self.mobility_at(s, frozen_rail=frozen_rail), self._k1, self._k2c_vectors)
 
     def open_loop(self, freq_hz) -> np.ndarray:
         """Return ``Q(j omega)`` at real frequencies [Hz], shape (n_freq, 3 n_c, 3 n_c).
@@ -493,7 +501,7 @@ class SquealLoop:
         numpy.ndarray, shape (n, 3 n_c, 3 n_c)
             ``Q`` [-], complex.
         """
-        return open_loop_matrices(self.mobility(freq_hz), self.k1, self.k2c_vectors)[2]
+        return open_loop_q(self.mobility(freq_hz), self._k1, self._k2c_vectors)
 
     def response(self, freq_hz) -> LoopResponse:
         """Return Y, E, K1, K2 and Q on the frequencies ``freq_hz`` [Hz] as a LoopResponse.
