@@ -16,7 +16,9 @@ measured time per case) and the client / scheduler ``o`` (the measured overhead 
 100 workers finish ``min(100 / (c t), 1 / o)`` chunks per second, and the scheduler stays under 1 % of
 the time when ``100 o / (c t) <= 0.01``, i.e. ``c >= 10^4 o / t``.
 
-Run: ``python benchmarks/bench_dask.py [--cases N] [--memory-cases N] [--skip-memory | --memory-only]``.
+Run: ``python benchmarks/bench_dask.py [--cases N] [--memory-cases N] [--memory-case NAME]
+[--skip-memory | --memory-only]``; ``--memory-case sprinter-check-rail`` makes the long run one of the
+main job's physics (about 15 ms of the two cores a case).
 """
 
 from __future__ import annotations
@@ -66,10 +68,11 @@ def throughput(name: str, n: int) -> dict:
     return {"rate_1": rates[1], "rate_2": rates[2], "t_case_s": 1.0 / rates[1]}
 
 
-def memory(n: int, tmp: Path) -> None:
+def memory(n: int, tmp: Path, case_name=None) -> None:
     from study_cases import ONE_CONTACT, write_case
 
-    case = write_case(tmp, ONE_CONTACT)
+    case = write_case(tmp, ONE_CONTACT) if case_name is None else case_name
+    label = "the two-mode-wheel test family" if case_name is None else case_name
     samples = []
     stop = threading.Event()
     with dask_executor(n_local=2) as ex:
@@ -93,7 +96,7 @@ def memory(n: int, tmp: Path) -> None:
         wall = time.perf_counter() - t0
         stop.set()
         th.join()
-    print(f"{n} cases of the two-mode-wheel test family on 2 workers, results.zarr: {wall:.1f} s", flush=True)
+    print(f"{n} cases of {label} on 2 workers, results.zarr: {wall:.1f} s", flush=True)
     if not samples:
         print("  no memory sample taken")
         return
@@ -145,10 +148,15 @@ def main() -> None:
     parser.add_argument("--memory-cases", type=int, default=10_000)
     parser.add_argument("--skip-memory", action="store_true")
     parser.add_argument("--memory-only", action="store_true", help="only the long run (e.g. 10^5 cases)")
+    parser.add_argument(
+        "--memory-case",
+        default=None,
+        help="a bundled study for the long run (default: the cheap two-mode-wheel test family)",
+    )
     args = parser.parse_args()
     if args.memory_only:
         with tempfile.TemporaryDirectory() as tmp:
-            memory(args.memory_cases, Path(tmp))
+            memory(args.memory_cases, Path(tmp), args.memory_case)
         return
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     thr = throughput(args.case, args.cases)
@@ -166,7 +174,7 @@ def main() -> None:
     )
     if not args.skip_memory:
         with tempfile.TemporaryDirectory() as tmp:
-            memory(args.memory_cases, Path(tmp))
+            memory(args.memory_cases, Path(tmp), args.memory_case)
 
 
 if __name__ == "__main__":
