@@ -4,7 +4,7 @@
 chunk to an executor -- anything with a ``concurrent.futures``-style ``submit`` (:mod:`.executors`: in
 process for one worker, a :class:`~concurrent.futures.ProcessPoolExecutor` by default, or a Dask
 ``distributed`` executor, :func:`~loopsqueal.studies.executors.dask_executor`) -- and assembles an
-xarray Dataset (:mod:`loopsqueal.studies.results`).
+xarray Dataset (:mod:`.study_dataset`, in the layout of :mod:`loopsqueal.studies.results`).
 
 Reproducibility: case ``i`` draws from its own seed (:func:`~loopsqueal.studies.uncertain.case_seed`),
 the chunks are the same index ranges whatever the executor, and every chunk runs with exactly one BLAS
