@@ -40,6 +40,12 @@ __all__ = [
 
 #: Joining a Dask scheduler gives up after this long (InputError) [s].
 DEFAULT_CONNECT_TIMEOUT_S = 10.0
+#: The Dask settings of the LocalCluster of :func:`dask_executor` (why: there).
+_LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.low-level-log-length": 50,
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+}
 
 
 def one_blas_thread():
@@ -297,8 +303,14 @@ def dask_executor(
             raise InputError(f"--dask-local = {n_local!r}: expected a positive number of workers")
         # no statistical profiler in the workers: with no dashboard nobody reads its profiles, and it
         # keeps the last 1000 one-second cycles (~90 KB each here), so a worker grew by ~90 MB over its
-        # first 17 minutes whatever it computed (issue 15: the "memory per worker" of a long study)
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
+        # first 17 minutes whatever it computed (issue 15: the "memory per worker" of a long study).
+        # Shorter developer logs: every batched comm keeps its last `low-level-log-length` batches
+        # (1000 by default; a chunk's task message with its run spec is ~2 KB), so scheduler and client
+        # grew by ~0.1 MB per 1000 cases until each log was full, ~1000 chunks per worker later.
+        # glibc's own trim threshold, not Dask's 64 KB: with that one the heap was handed back and
+        # faulted in again ~3 100 times a Sprinter case (its numpy temporaries are ~0.5 MB), 37-50
+        # against 26-27 ms a case; the workers' memory stays flat either way (bench_dask.py)
+        with dask.config.set(_LOCAL_CLUSTER_CONFIG):
             cluster = LocalCluster(
                 n_workers=n_local,
                 threads_per_worker=1,
@@ -311,7 +323,7 @@ def dask_executor(
                 env={v: "1" for v in _THREAD_VARS},
                 preload=["loopsqueal.studies._dask_worker"],  # workers ignore SIGINT
             )
-        client = Client(cluster, set_as_default=False)
+            client = Client(cluster, set_as_default=False)
     else:
         check_scheduler_address(scheduler)
         try:

@@ -4,11 +4,13 @@ A Dask worker's statistical profiler keeps its last 1000 one-second cycles; on a
 cycle held ~90 KB, so every worker grew by ~90 MB over its first 17 minutes and then stayed there
 (``benchmarks/bench_dask.py``, 10^5 cases). The LocalCluster runs its workers without it (no dashboard
 shows the profiles). Reference: the worker's own configuration and periodic callbacks, and its profile
-history after a task longer than a cycle (one entry per second with the profiler on).
+history after a task longer than a cycle (one entry per second with the profiler on). The batched
+comms' message logs are kept short for the same reason (the scheduler's and client's slow growth).
 """
 
 from __future__ import annotations
 
+import os
 import time
 
 import pytest
@@ -36,3 +38,63 @@ def test_local_cluster_workers_keep_no_profile_history():
     assert enabled is False
     assert "profile" not in callbacks and "profile-cycle" not in callbacks
     assert history == 0
+
+
+def _comm_logs(dask_scheduler=None, dask_worker=None):
+    """Lengths and bounds of the batched comms' message logs of this process (scheduler or worker)."""
+    import gc
+
+    import dask
+
+    logs = [
+        (len(o.recent_message_log), o.recent_message_log.maxlen)
+        for o in gc.get_objects()
+        if type(o).__name__ == "BatchedSend"
+    ]
+    return dask.config.get("distributed.admin.low-level-log-length"), logs
+
+
+def test_local_cluster_comm_logs_stay_short_over_many_chunks():
+    """Each batched comm keeps its last ``low-level-log-length`` messages (1000 by default, ~2 KB a
+    chunk's task message): that was the scheduler's and client's slow growth over a 10^5-case run
+    (~0.1 MB per 1000 cases until every log was full). Reference: the logs themselves, in the
+    scheduler's process, in this client and in a worker, after 300 chunks through the cluster."""
+    from loopsqueal.studies.executors import _LOCAL_CLUSTER_CONFIG
+
+    bound = _LOCAL_CLUSTER_CONFIG["distributed.admin.low-level-log-length"]
+    with dask_executor(n_local=1) as ex:
+        for k in range(300):
+            assert ex.submit(int, k).result() == k
+        _, here = _comm_logs()  # the LocalCluster's scheduler runs in this process, with the client
+        (worker,) = ex.client.run(_comm_logs).values()
+        on_scheduler = ex.client.run_on_scheduler(_comm_logs)
+        transitions = ex.client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.transition_log.maxlen)
+    assert worker[0] == bound and transitions == bound
+    for logs in (here, worker[1], on_scheduler[1]):
+        assert logs and all(n <= bound and maxlen == bound for n, maxlen in logs), logs
+    assert max(n for n, _ in here) == bound  # 300 chunks filled them: the bound is what holds them
+
+
+def test_local_cluster_workers_keep_glibcs_trim_threshold():
+    """Dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` made a worker hand its heap back after every
+    numpy temporary above 64 KB and fault it in again: ~3 100 minor page faults a Sprinter case
+    (26 ms a case became 37-50). Reference: the worker's environment and its own page-fault count
+    over a loop of 0.5 MB temporaries (glibc's dynamic threshold keeps them in the heap)."""
+
+    def faults_over_temporaries():
+        import resource
+
+        import numpy as np
+
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        for _ in range(200):
+            a = np.ones(65536)  # 0.5 MB
+            a += 1.0
+        after = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        return os.environ.get("MALLOC_TRIM_THRESHOLD_"), after - before
+
+    with dask_executor(n_local=1) as ex:
+        ex.submit(faults_over_temporaries).result()  # the heap grows to the temporaries' size once
+        env, faults = ex.submit(faults_over_temporaries).result()
+    assert env is None
+    assert faults < 200  # ~128 pages a temporary (25 600 faults) when the heap is trimmed each time
