@@ -40,16 +40,21 @@ def test_local_cluster_workers_keep_no_profile_history():
     assert history == 0
 
 
-def _comm_logs(dask_scheduler=None, dask_worker=None):
-    """Lengths and bounds of the batched comms' message logs of this process (scheduler or worker)."""
+def _comm_logs(address, dask_scheduler=None, dask_worker=None):
+    """Lengths and bounds of the message logs of this process's open batched comms to or from the
+    scheduler at ``address`` (not those an earlier test's cluster may have left to the collector)."""
     import gc
 
     import dask
 
+    def ours(b):
+        comm = getattr(b, "comm", None)
+        return comm is not None and not comm.closed() and address in (comm.local_address, comm.peer_address)
+
     logs = [
         (len(o.recent_message_log), o.recent_message_log.maxlen)
         for o in gc.get_objects()
-        if type(o).__name__ == "BatchedSend"
+        if type(o).__name__ == "BatchedSend" and ours(o)
     ]
     return dask.config.get("distributed.admin.low-level-log-length"), logs
 
@@ -65,9 +70,10 @@ def test_local_cluster_comm_logs_stay_short_over_many_chunks():
     with dask_executor(n_local=1) as ex:
         for k in range(300):
             assert ex.submit(int, k).result() == k
-        _, here = _comm_logs()  # the LocalCluster's scheduler runs in this process, with the client
-        (worker,) = ex.client.run(_comm_logs).values()
-        on_scheduler = ex.client.run_on_scheduler(_comm_logs)
+        address = ex.client.scheduler.address
+        _, here = _comm_logs(address)  # the LocalCluster's scheduler runs in this process, with the client
+        (worker,) = ex.client.run(_comm_logs, address).values()
+        on_scheduler = ex.client.run_on_scheduler(_comm_logs, address)
         transitions = ex.client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.transition_log.maxlen)
     assert worker[0] == bound and transitions == bound
     for logs in (here, worker[1], on_scheduler[1]):
