@@ -26,6 +26,7 @@ import time
 from concurrent.futures import Future, ProcessPoolExecutor
 
 from loopsqueal.studies.evaluate import ChunkResult, chunk_task
+from loopsqueal.studies.rundir import forget_inherited_locks
 from loopsqueal.validation import InputError
 
 __all__ = [
@@ -122,12 +123,7 @@ def _worker_init(parent_pid: int) -> None:
     for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
         if sig is not None:
             signal.signal(sig, signal.SIG_DFL)
-    rundir = sys.modules.get("loopsqueal.studies.rundir")
-    if rundir is not None:  # forked: the parent's flock descriptors; closing ours leaves its locks held
-        for fd, _depth in rundir._HELD.values():
-            with contextlib.suppress(OSError):
-                os.close(fd)
-        rundir._HELD.clear()
+    forget_inherited_locks()  # forked: the parent's flock descriptors (a spawned worker has none)
     if sys.platform.startswith("linux"):
         with contextlib.suppress(Exception):
             import ctypes

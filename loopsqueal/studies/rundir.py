@@ -23,7 +23,7 @@ from pathlib import Path
 
 from loopsqueal.validation import InputError
 
-__all__ = ["LOCK_NAME", "run_lock", "lock_holder", "directory_state", "RUN_FILES"]
+__all__ = ["LOCK_NAME", "run_lock", "lock_holder", "directory_state", "forget_inherited_locks", "RUN_FILES"]
 
 LOCK_NAME = ".loopsqueal.lock"
 #: What a run writes into its directory (besides the lock).
@@ -31,6 +31,23 @@ RUN_FILES = ("results.nc", "summary.json", "occurrence.png", "parts")
 
 _log = logging.getLogger("loopsqueal")
 _HELD: dict = {}  # resolved directory -> [fd, depth] of the locks this process holds
+
+
+def forget_inherited_locks() -> None:
+    """In a process forked from a run: close its copies of the run's lock descriptors.
+
+    ``flock`` locks belong to the open file description, which a fork shares: closing the child's
+    copy leaves the parent's lock held, and the child no longer keeps it alive after the parent
+    lets go (the local study workers call this as they start).
+
+    Returns
+    -------
+    None
+    """
+    for fd, _depth in _HELD.values():
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _HELD.clear()
 
 
 def _proc_start(pid: int):
