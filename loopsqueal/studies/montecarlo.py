@@ -47,6 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
+from loopsqueal._signals import deferred_interrupts
 from loopsqueal.studies.evaluate import ChunkResult, load_context
 from loopsqueal.studies.executors import (
     DEFAULT_CONNECT_TIMEOUT_S,
@@ -354,17 +355,18 @@ class _Run:
                     for fut in ready:
                         ch = pending.pop(fut)
                         res = self._result(fut, n_done, parts_dir)
-                        if sink is not None:
-                            sink.add(res)  # written in chunk order; nothing kept here
-                        elif parts_dir is not None:
-                            write_netcdf(
-                                part_dataset(res, self.attrs, self.case.input_names),
-                                parts_dir / f"part_{int(res.case_index[0]):07d}.nc",
-                            )
-                        if sink is None:
-                            done.append(res)
-                        n_done += len(ch)
-                        bar.update(len(ch))
+                        with deferred_interrupts():  # a chunk is written and counted, or neither
+                            if sink is not None:
+                                sink.add(res)  # written in chunk order; nothing kept here
+                            elif parts_dir is not None:
+                                write_netcdf(
+                                    part_dataset(res, self.attrs, self.case.input_names),
+                                    parts_dir / f"part_{int(res.case_index[0]):07d}.nc",
+                                )
+                            if sink is None:
+                                done.append(res)
+                            n_done += len(ch)
+                            bar.update(len(ch))
         except KeyboardInterrupt as exc:
             stopped = True
             for fut in pending:
